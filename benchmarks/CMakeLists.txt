@@ -1,0 +1,4 @@
+# Speed targets live here, never in timed unit tests.
+add_executable(tactex_bench_sensor bench_sensor.cpp)
+target_link_libraries(tactex_bench_sensor PRIVATE tactex::sim tactex_test_fixtures benchmark::benchmark)
+tactex_warnings(tactex_bench_sensor)

@@ -1,0 +1,26 @@
+#pragma once
+// PNG reading and writing for the image types (OpenCV stays inside image_io.cpp).
+
+#include <tactex/models/image.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace tactex {
+
+/// Each write goes to a temporary name in the same folder, then is renamed into place.
+/// Throws InputError naming the file when the folder is missing or encoding fails.
+void writePng16(const Image<std::uint16_t>& image, const std::string& path);
+void writePngRgb(const Image<Rgb8>& image, const std::string& path);
+
+/// Throw InputError "PATH: problem" when the file is missing or not a PNG of that kind: a 16-bit
+/// single-channel image, an 8-bit 3-channel (or 8-bit grey, expanded) image respectively.
+Image<std::uint16_t> readPng16(const std::string& path);
+Image<Rgb8> readPngRgb(const std::string& path);
+
+/// Renames a finished temporary file or folder onto `path` (atomic on one filesystem).
+void atomicRename(const std::string& from, const std::string& path);
+/// "<dir>/.<name>.tmp-<pid>-<counter>" beside `path`.
+std::string temporarySibling(const std::string& path);
+
+}  // namespace tactex

@@ -1,0 +1,58 @@
+#pragma once
+// Triangle meshes: procedural shapes and simple geometric queries. Mesh files are read by mesh_io.hpp.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace tactex {
+
+struct TriangleMesh {
+  std::vector<Eigen::Vector3f> vertices;   // m, in the mesh's own frame
+  std::vector<Eigen::Vector3i> triangles;  // counter-clockwise seen from outside
+
+  bool empty() const { return triangles.empty(); }
+  /// Empty when usable; otherwise what is wrong (no triangles, index out of range, NaN vertex...).
+  std::string validate() const;
+};
+
+struct Aabb {
+  Eigen::Vector3d min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d max = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector3d extent() const { return max - min; }
+};
+
+Aabb bounds(const TriangleMesh& mesh);
+/// Signed volume (m^3) by the divergence theorem; positive for a closed, outward-oriented mesh.
+double signedVolume(const TriangleMesh& mesh);
+double surfaceArea(const TriangleMesh& mesh);
+/// Centroid of the enclosed volume for a closed mesh; the area-weighted surface centroid when the
+/// mesh encloses (almost) no volume.
+Eigen::Vector3d centroid(const TriangleMesh& mesh);
+/// True when every edge is shared by exactly two triangles with opposite orientation.
+bool isClosedManifold(const TriangleMesh& mesh);
+
+TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& T);
+void append(TriangleMesh& into, const TriangleMesh& mesh);
+
+// Procedural shapes. Each is closed and outward-oriented; the frame is centred on the shape's
+// bounding box unless stated otherwise.
+TriangleMesh makeBox(const Eigen::Vector3d& size);
+TriangleMesh makeCylinder(double radius, double height, int segments = 48);
+/// Superquadric (rock paper Eq. (1)): semi-axes a, shape exponents e = (e1 north-south, e2 east-west).
+TriangleMesh makeSuperquadric(const Eigen::Vector3d& a, const Eigen::Vector2d& e, int rings = 32,
+                              int segments = 48);
+
+/// A mug: an open cup (outer radius, height, wall thickness, bottom as thick as the wall) and, when
+/// `handle` is set, a half-ring handle on the +x side. Besides its visual mesh it carries the convex
+/// pieces a physics engine needs for this concave shape.
+struct MugGeometry {
+  TriangleMesh mesh;
+  std::vector<TriangleMesh> convex_pieces;
+};
+MugGeometry makeMug(double radius, double height, double wall, bool handle, int segments = 32);
+
+}  // namespace tactex

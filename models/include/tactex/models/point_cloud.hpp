@@ -1,0 +1,27 @@
+#pragma once
+// Organized point cloud made from a depth frame: one point per pixel, NaN where not valid.
+
+#include <tactex/models/camera.hpp>
+#include <tactex/models/rgbd_frame.hpp>
+
+#include <vector>
+
+namespace tactex {
+
+struct OrganizedCloud {
+  int width = 0;
+  int height = 0;
+  std::vector<Eigen::Vector3f> points;  // frame given by `frame`; NaN where the pixel is not valid
+  std::vector<Rgb8> colors;             // empty when the frame had no colour
+  enum class Frame { kCamera, kWorld } frame = Frame::kCamera;
+
+  const Eigen::Vector3f& at(int u, int v) const { return points[static_cast<size_t>(v) * width + u]; }
+  size_t finiteCount() const;
+};
+
+/// Back-projects every valid pixel (camera frame).
+OrganizedCloud toCameraCloud(const RgbdFrame& frame, const PinholeCamera& camera);
+/// Back-projects every valid pixel and maps it with camera.T_world_camera.
+OrganizedCloud toWorldCloud(const RgbdFrame& frame, const PinholeCamera& camera);
+
+}  // namespace tactex

@@ -1,0 +1,36 @@
+#pragma once
+// Pictures a person would rather look at than read: colour-mapped depth with the reasons for missing
+// depth marked, and instance masks over the colour image.
+
+#include <tactex/models/rgbd_frame.hpp>
+
+#include <vector>
+
+namespace tactex {
+
+/// Colours used in depth previews for pixels without a valid depth.
+struct DepthPreviewColors {
+  Rgb8 no_measurement{0, 0, 0};
+  Rgb8 shadow{255, 0, 255};     // range shadow: magenta
+  Rgb8 out_of_range{60, 60, 60};
+  Rgb8 grazing{255, 255, 255};
+};
+
+/// Turbo colour map of depth between near (red) and far (blue), m; when near >= far the range is
+/// taken from the frame's valid depths.
+Image<Rgb8> depthPreview(const RgbdFrame& frame, double near = 0.0, double far = 0.0,
+                         const DepthPreviewColors& colors = {});
+
+/// The colour image with each instance (mask value > 0) tinted in its own colour and outlined.
+Image<Rgb8> maskOverlay(const Image<Rgb8>& color, const Image<std::uint16_t>& instance, double alpha = 0.5);
+
+/// Images of one height placed left to right, separated by `gap` pixels of `gap_color`.
+Image<Rgb8> sideBySide(const std::vector<Image<Rgb8>>& images, int gap = 4, Rgb8 gap_color = {255, 255, 255});
+
+/// A distinct colour for a mask value (golden-angle hue steps).
+Rgb8 instanceColor(std::uint16_t mask_value);
+
+/// Turbo colour map (Mikhailov 2019, polynomial approximation), t in [0, 1].
+Rgb8 turbo(double t);
+
+}  // namespace tactex

@@ -1,0 +1,101 @@
+#include <tactex/models/preview.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace tactex {
+
+Rgb8 turbo(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  // Polynomial fit of the Turbo map (Google AI blog, 2019), channels in [0, 1].
+  auto poly = [t](double c0, double c1, double c2, double c3, double c4, double c5) {
+    return c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * c5))));
+  };
+  const double r = poly(0.13572138, 4.61539260, -42.66032258, 132.13108234, -152.94239396, 59.28637943);
+  const double g = poly(0.09140261, 2.19418839, 4.84296658, -14.18503333, 4.27729857, 2.82956604);
+  const double b = poly(0.10667330, 12.64194608, -60.58204836, 110.36276771, -89.90310912, 27.34824973);
+  auto to8 = [](double x) { return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(x, 0.0, 1.0))); };
+  return {to8(r), to8(g), to8(b)};
+}
+
+Image<Rgb8> depthPreview(const RgbdFrame& frame, double near, double far, const DepthPreviewColors& colors) {
+  if (!(near < far)) {
+    near = std::numeric_limits<double>::infinity();
+    far = 0.0;
+    for (size_t i = 0; i < frame.depth.size(); ++i)
+      if (frame.status.data[i] == DepthStatus::kValid) {
+        near = std::min(near, static_cast<double>(frame.depth.data[i]));
+        far = std::max(far, static_cast<double>(frame.depth.data[i]));
+      }
+    if (!(near < far)) far = near + 1.0;
+  }
+  Image<Rgb8> out(frame.width(), frame.height());
+  for (size_t i = 0; i < out.size(); ++i) {
+    switch (frame.status.data[i]) {
+      case DepthStatus::kValid: out.data[i] = turbo((far - frame.depth.data[i]) / (far - near)); break;
+      case DepthStatus::kShadow: out.data[i] = colors.shadow; break;
+      case DepthStatus::kOutOfRange: out.data[i] = colors.out_of_range; break;
+      case DepthStatus::kGrazing: out.data[i] = colors.grazing; break;
+      case DepthStatus::kNoMeasurement: out.data[i] = colors.no_measurement; break;
+    }
+  }
+  return out;
+}
+
+Image<Rgb8> sideBySide(const std::vector<Image<Rgb8>>& images, int gap, Rgb8 gap_color) {
+  if (images.empty()) return {};
+  const int height = images.front().height;
+  int width = 0;
+  for (const auto& image : images) {
+    if (image.height != height) throw std::invalid_argument("sideBySide: images differ in height");
+    width += image.width;
+  }
+  width += gap * static_cast<int>(images.size() - 1);
+  Image<Rgb8> out(width, height, gap_color);
+  int x0 = 0;
+  for (const auto& image : images) {
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < image.width; ++u) out(x0 + u, v) = image(u, v);
+    x0 += image.width + gap;
+  }
+  return out;
+}
+
+Rgb8 instanceColor(std::uint16_t mask_value) {
+  const double hue = std::fmod(mask_value * 137.508, 360.0) / 60.0;  // golden angle, degrees -> sextant
+  const double x = 1.0 - std::abs(std::fmod(hue, 2.0) - 1.0);
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(hue)) {
+    case 0: r = 1; g = x; break;
+    case 1: r = x; g = 1; break;
+    case 2: g = 1; b = x; break;
+    case 3: g = x; b = 1; break;
+    case 4: r = x; b = 1; break;
+    default: r = 1; b = x; break;
+  }
+  auto to8 = [](double c) { return static_cast<std::uint8_t>(std::lround(40 + 215 * c)); };
+  return {to8(r), to8(g), to8(b)};
+}
+
+Image<Rgb8> maskOverlay(const Image<Rgb8>& color, const Image<std::uint16_t>& instance, double alpha) {
+  Image<Rgb8> out = color;
+  if (instance.empty() || !instance.sameSize(color.width, color.height)) return out;
+  auto blend = [alpha](std::uint8_t a, std::uint8_t b) {
+    return static_cast<std::uint8_t>(std::lround((1.0 - alpha) * a + alpha * b));
+  };
+  for (int v = 0; v < color.height; ++v)
+    for (int u = 0; u < color.width; ++u) {
+      const std::uint16_t m = instance(u, v);
+      if (m == 0) continue;
+      const Rgb8 tint = instanceColor(m);
+      const bool edge = (u + 1 < color.width && instance(u + 1, v) != m) || (u > 0 && instance(u - 1, v) != m) ||
+                        (v + 1 < color.height && instance(u, v + 1) != m) || (v > 0 && instance(u, v - 1) != m);
+      Rgb8& px = out(u, v);
+      px = edge ? tint : Rgb8{blend(px.r, tint.r), blend(px.g, tint.g), blend(px.b, tint.b)};
+    }
+  return out;
+}
+
+}  // namespace tactex

@@ -1,0 +1,51 @@
+#pragma once
+// Embree 3 ray casting of a scene's table and objects for one camera: the primary ray per pixel and,
+// for a structured-light sensor, the ray from the hit point towards the projector. Every mesh is
+// built into its own BVH once and instanced, so moving objects costs only a top-level rebuild.
+// Embree stays inside ray_caster.cpp.
+
+#include <tactex/models/camera.hpp>
+#include <tactex/models/image.hpp>
+#include <tactex/models/scene.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace tactex::sim {
+
+/// What every pixel's ray hit. `surface`: 0 = nothing, 1 = table, 2 + i = scene.objects[i].
+struct RayHits {
+  Image<float> z;                     // m, z-depth of the hit; 0 where nothing was hit
+  Image<std::uint16_t> surface;
+  Image<Eigen::Vector3f> normal;      // world frame, unit, facing the camera; zero where nothing hit
+  Image<std::uint8_t> shadowed;       // 1 where the projector cannot see the hit point
+  Image<float> cos_incidence;         // cosine of the angle between the ray and the surface normal
+};
+
+struct RayCasterSettings {
+  int build_threads = 1;  // Embree device threads (BVH builds); tracing itself runs on the caller's thread
+};
+
+class RayCaster {
+ public:
+  /// Builds one BVH per mesh (table slab and each object); objects start at their scene poses.
+  explicit RayCaster(const Scene& scene, const RayCasterSettings& settings = {});
+  ~RayCaster();
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+
+  size_t objectCount() const;
+  /// Moves the objects (one pose per scene object, in scene order) and rebuilds the top level.
+  void setObjectPoses(const std::vector<Isometry3>& T_world_objects);
+
+  /// Traces all pixels in 4 x 4 packets of 16 rays. With `projector_offset` (m, along the camera's
+  /// x axis) not zero, also casts the occlusion ray from each hit towards the projector.
+  void trace(const PinholeCamera& camera, double projector_offset, RayHits& hits) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tactex::sim

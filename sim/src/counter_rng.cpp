@@ -1,0 +1,49 @@
+#include <tactex/sim/counter_rng.hpp>
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+namespace tactex::sim {
+
+double inverseNormalCdf(double p) {
+  if (!(p > 0.0 && p < 1.0)) throw std::domain_error("inverseNormalCdf: p must be in (0, 1)");
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                                 1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                                 6.680131188771972e+01,  -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                                 -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                                 3.754408661907416e+00};
+  constexpr double p_low = 0.02425;
+  if (p < p_low) {
+    const double q = std::sqrt(-2.0 * std::log(p));
+    return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  }
+  if (p > 1.0 - p_low) return -inverseNormalCdf(1.0 - p);
+  const double q = p - 0.5, r = q * q;
+  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+}
+
+namespace {
+constexpr int kTableBits = 16;
+using NormalTable = std::array<float, size_t{1} << kTableBits>;
+
+const NormalTable& normalTable() {
+  static const std::unique_ptr<NormalTable> table = [] {
+    auto t = std::make_unique<NormalTable>();
+    for (size_t i = 0; i < t->size(); ++i)
+      (*t)[i] = static_cast<float>(inverseNormalCdf((static_cast<double>(i) + 0.5) / static_cast<double>(t->size())));
+    return t;
+  }();
+  return *table;
+}
+}  // namespace
+
+float toStandardNormal(std::uint64_t h) { return normalTable()[h >> (64 - kTableBits)]; }
+
+}  // namespace tactex::sim

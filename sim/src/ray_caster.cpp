@@ -1,0 +1,238 @@
+#include <tactex/models/error.hpp>
+#include <tactex/sim/ray_caster.hpp>
+
+#include <embree3/rtcore.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace tactex::sim {
+
+namespace {
+
+constexpr unsigned kAllRays = 0xFFFFFFFFu;  // Debian's Embree is built with ray masks: mask 0 hits nothing
+constexpr int kTile = 4;                    // 4 x 4 pixels = one packet of 16 rays
+
+void throwOnDeviceError(RTCDevice device, const char* what) {
+  const RTCError e = rtcGetDeviceError(device);
+  if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree error ") + std::to_string(e) + " in " + what);
+}
+
+struct Mesh {
+  RTCScene bvh = nullptr;
+  std::vector<Eigen::Vector3f> face_normals;  // object frame, unit
+};
+
+}  // namespace
+
+struct RayCaster::Impl {
+  RTCDevice device = nullptr;
+  RTCScene top = nullptr;
+  std::vector<Mesh> meshes;        // 0 = table, 1 + i = object i
+  std::vector<RTCGeometry> instances;
+  std::vector<Eigen::Matrix3f> R_world_mesh;  // rotation of every instance, for normals
+
+  ~Impl() {
+    for (RTCGeometry g : instances) rtcReleaseGeometry(g);
+    if (top) rtcReleaseScene(top);
+    for (Mesh& m : meshes)
+      if (m.bvh) rtcReleaseScene(m.bvh);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  void addMesh(const TriangleMesh& mesh, const std::string& name) {
+    if (const std::string problem = mesh.validate(); !problem.empty()) throw InputError(name, problem);
+    Mesh m;
+    m.bvh = rtcNewScene(device);
+    rtcSetSceneBuildQuality(m.bvh, RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                          3 * sizeof(float), mesh.vertices.size()));
+    for (size_t i = 0; i < mesh.vertices.size(); ++i)
+      for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.vertices[i][k];
+    auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                             3 * sizeof(unsigned), mesh.triangles.size()));
+    m.face_normals.reserve(mesh.triangles.size());
+    for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+      const Eigen::Vector3i& tri = mesh.triangles[i];
+      for (int k = 0; k < 3; ++k) t[3 * i + k] = static_cast<unsigned>(tri[k]);
+      const Eigen::Vector3f n = (mesh.vertices[tri[1]] - mesh.vertices[tri[0]])
+                                    .cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
+      const float len = n.norm();
+      m.face_normals.push_back(len > 0 ? Eigen::Vector3f(n / len) : Eigen::Vector3f::UnitZ());
+    }
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(m.bvh, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(m.bvh);
+    throwOnDeviceError(device, "building a mesh BVH");
+
+    RTCGeometry inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(inst, m.bvh);
+    rtcSetGeometryTimeStepCount(inst, 1);
+    const unsigned id = rtcAttachGeometry(top, inst);
+    if (id != instances.size()) throw std::logic_error("RayCaster: unexpected instance id");
+    instances.push_back(inst);
+    R_world_mesh.push_back(Eigen::Matrix3f::Identity());
+    meshes.push_back(std::move(m));
+  }
+
+  void setTransform(size_t i, const Isometry3& T) {
+    const Eigen::Matrix<float, 3, 4> M = T.matrix().topRows<3>().cast<float>();
+    rtcSetGeometryTransform(instances[i], 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, M.data());
+    rtcCommitGeometry(instances[i]);
+    R_world_mesh[i] = M.leftCols<3>();
+  }
+};
+
+RayCaster::RayCaster(const Scene& scene, const RayCasterSettings& settings) : impl_(std::make_unique<Impl>()) {
+  if (settings.build_threads < 0) throw std::invalid_argument("RayCaster: build_threads must be >= 0");
+  const std::string config = settings.build_threads > 0 ? "threads=" + std::to_string(settings.build_threads) : "";
+  impl_->device = rtcNewDevice(config.c_str());
+  if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
+  impl_->top = rtcNewScene(impl_->device);
+  rtcSetSceneFlags(impl_->top, RTC_SCENE_FLAG_DYNAMIC);
+  rtcSetSceneBuildQuality(impl_->top, RTC_BUILD_QUALITY_LOW);
+
+  // The table: a slab whose top is z = 0.
+  const TableSpec& table = scene.table;
+  impl_->addMesh(makeBox(Eigen::Vector3d(table.size.x(), table.size.y(), table.thickness)), "table");
+  Isometry3 T_world_table = Isometry3::Identity();
+  T_world_table.translation().z() = -table.thickness / 2.0;
+  impl_->setTransform(0, T_world_table);
+
+  std::vector<Isometry3> poses;
+  for (const SceneObject& object : scene.objects) {
+    impl_->addMesh(object.mesh, scene.source.empty() ? "object '" + object.id + "'"
+                                                     : scene.source + ": object '" + object.id + "'");
+    poses.push_back(object.T_world_object);
+  }
+  setObjectPoses(poses);
+}
+
+RayCaster::~RayCaster() = default;
+
+size_t RayCaster::objectCount() const { return impl_->meshes.size() - 1; }
+
+void RayCaster::setObjectPoses(const std::vector<Isometry3>& T_world_objects) {
+  if (T_world_objects.size() != objectCount())
+    throw std::invalid_argument("RayCaster::setObjectPoses: expected " + std::to_string(objectCount()) +
+                                " poses, got " + std::to_string(T_world_objects.size()));
+  for (size_t i = 0; i < T_world_objects.size(); ++i) impl_->setTransform(i + 1, T_world_objects[i]);
+  rtcCommitScene(impl_->top);
+  throwOnDeviceError(impl_->device, "committing the scene");
+}
+
+void RayCaster::trace(const PinholeCamera& camera, double projector_offset, RayHits& hits) const {
+  const Intrinsics& K = camera.K;
+  const int W = K.width, H = K.height;
+  if (!hits.z.sameSize(W, H)) {
+    hits.z = Image<float>(W, H);
+    hits.surface = Image<std::uint16_t>(W, H);
+    hits.normal = Image<Eigen::Vector3f>(W, H, Eigen::Vector3f::Zero());
+    hits.shadowed = Image<std::uint8_t>(W, H);
+    hits.cos_incidence = Image<float>(W, H);
+  }
+  const Eigen::Matrix3f R = camera.T_world_camera.linear().cast<float>();
+  const Eigen::Vector3f origin = camera.T_world_camera.translation().cast<float>();
+  const Eigen::Vector3f projector =
+      (camera.T_world_camera * Vec3(projector_offset, 0.0, 0.0)).cast<float>();
+  const bool shadows = projector_offset != 0.0;
+  const float inf = std::numeric_limits<float>::infinity();
+
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) RTCRay16 shadow;
+  alignas(64) int valid[16];
+  alignas(64) int shadow_valid[16];
+  int lane_u[16], lane_v[16];
+
+  for (int v0 = 0; v0 < H; v0 += kTile) {
+    for (int u0 = 0; u0 < W; u0 += kTile) {
+      // Primary rays. The camera-frame direction ((u - cx)/fx, (v - cy)/fy, 1) has unit z, so the
+      // hit distance tfar is the z-depth itself.
+      for (int k = 0; k < 16; ++k) {
+        const int u = u0 + k % kTile, v = v0 + k / kTile;
+        lane_u[k] = u;
+        lane_v[k] = v;
+        valid[k] = (u < W && v < H) ? -1 : 0;
+        const Eigen::Vector3f d_camera((static_cast<float>(u) - static_cast<float>(K.cx)) / static_cast<float>(K.fx),
+                                       (static_cast<float>(v) - static_cast<float>(K.cy)) / static_cast<float>(K.fy), 1.0f);
+        const Eigen::Vector3f d = R * d_camera;
+        packet.ray.org_x[k] = origin.x();
+        packet.ray.org_y[k] = origin.y();
+        packet.ray.org_z[k] = origin.z();
+        packet.ray.dir_x[k] = d.x();
+        packet.ray.dir_y[k] = d.y();
+        packet.ray.dir_z[k] = d.z();
+        packet.ray.tnear[k] = 0.0f;
+        packet.ray.tfar[k] = inf;
+        packet.ray.time[k] = 0.0f;
+        packet.ray.mask[k] = kAllRays;
+        packet.ray.id[k] = static_cast<unsigned>(k);
+        packet.ray.flags[k] = 0;
+        packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect16(valid, impl_->top, &context, &packet);
+
+      for (int k = 0; k < 16; ++k) {
+        shadow_valid[k] = 0;
+        if (!valid[k]) continue;
+        const size_t i = hits.z.index(lane_u[k], lane_v[k]);
+        const unsigned inst = packet.hit.instID[0][k];
+        if (packet.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID || inst == RTC_INVALID_GEOMETRY_ID) {
+          hits.z.data[i] = 0.0f;
+          hits.surface.data[i] = 0;
+          hits.normal.data[i].setZero();
+          hits.shadowed.data[i] = 0;
+          hits.cos_incidence.data[i] = 0.0f;
+          continue;
+        }
+        const float t = packet.ray.tfar[k];
+        const Eigen::Vector3f d(packet.ray.dir_x[k], packet.ray.dir_y[k], packet.ray.dir_z[k]);
+        Eigen::Vector3f n = impl_->R_world_mesh[inst] * impl_->meshes[inst].face_normals[packet.hit.primID[k]];
+        float c = n.dot(d) / d.norm();
+        if (c > 0.0f) {  // back face: seen from inside an open shape (the mug's inner wall)
+          n = -n;
+          c = -c;
+        }
+        hits.z.data[i] = t;
+        hits.surface.data[i] = static_cast<std::uint16_t>(inst + 1);
+        hits.normal.data[i] = n;
+        hits.cos_incidence.data[i] = -c;
+        hits.shadowed.data[i] = 0;
+        if (shadows) {
+          // Towards the projector from just above the surface; unnormalised direction, tfar = 1.
+          const Eigen::Vector3f p = origin + t * d + (1e-4f * (1.0f + t)) * n;
+          const Eigen::Vector3f to_projector = projector - p;
+          shadow.org_x[k] = p.x();
+          shadow.org_y[k] = p.y();
+          shadow.org_z[k] = p.z();
+          shadow.dir_x[k] = to_projector.x();
+          shadow.dir_y[k] = to_projector.y();
+          shadow.dir_z[k] = to_projector.z();
+          shadow.tnear[k] = 0.0f;
+          shadow.tfar[k] = 1.0f;
+          shadow.time[k] = 0.0f;
+          shadow.mask[k] = kAllRays;
+          shadow.id[k] = static_cast<unsigned>(k);
+          shadow.flags[k] = 0;
+          shadow_valid[k] = -1;
+        }
+      }
+      if (!shadows) continue;
+      rtcOccluded16(shadow_valid, impl_->top, &context, &shadow);
+      for (int k = 0; k < 16; ++k) {
+        if (!shadow_valid[k]) continue;
+        // Occluded rays come back with tfar = -inf.
+        if (shadow.tfar[k] < 0.0f) hits.shadowed(lane_u[k], lane_v[k]) = 1;
+      }
+    }
+  }
+}
+
+}  // namespace tactex::sim

@@ -1,0 +1,239 @@
+#!/usr/bin/python3
+"""Checks the JSON schemas against example files with the reference validator (jsonschema, draft-07).
+
+Usage: /usr/bin/python3 tests/schemas/validate_examples.py <source_dir> <path-to-tactex-binary>
+
+1. every configs/scenes/*.yaml and tests/fixtures/scenes/good/*.yaml is valid against
+   schemas/tactex-scene-1.schema.json (and there is at least one such file);
+2. every tests/fixtures/scenes/schema_bad/*.yaml is rejected by that schema;
+3. `tactex render` writes a capture whose capture.yaml is valid against
+   schemas/tactex-capture-1.schema.json, and hand-made bad capture documents are rejected.
+
+Prints one line per check and a final line "schemas: N passed, M failed"; exits non-zero on any
+failure. Needs Debian's python3-jsonschema and python3-yaml (hence /usr/bin/python3).
+"""
+
+import copy
+import glob
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import jsonschema
+import yaml
+
+RENDER_TIMEOUT_S = 600
+
+
+class Results:
+    def __init__(self):
+        self.passed = 0
+        self.failed = 0
+
+    def ok(self, what, detail):
+        self.passed += 1
+        print(f"ok   {what}: {detail}")
+
+    def fail(self, what, detail):
+        self.failed += 1
+        print(f"FAIL {what}: {detail}")
+
+
+def one_line(text):
+    return " ".join(str(text).split())
+
+
+def load_schema(path, results):
+    """The schema's validator, or None (a failure) when the schema is missing or not a draft-07 schema."""
+    if not os.path.isfile(path):
+        results.fail(path, "schema file not found")
+        return None
+    try:
+        with open(path, encoding="utf-8") as f:
+            schema = json.load(f)
+        jsonschema.Draft7Validator.check_schema(schema)
+    except (OSError, ValueError, jsonschema.exceptions.SchemaError) as e:
+        results.fail(path, "not a valid draft-07 schema: " + one_line(getattr(e, "message", e)))
+        return None
+    results.ok(path, "valid draft-07 schema")
+    return jsonschema.Draft7Validator(schema)
+
+
+def load_yaml(path):
+    with open(path, encoding="utf-8") as f:
+        return yaml.safe_load(f)
+
+
+def first_error(validator, document):
+    """One-line description of the first schema violation, or None when the document is valid."""
+    errors = sorted(validator.iter_errors(document), key=lambda e: list(e.absolute_path))
+    if not errors:
+        return None
+    e = errors[0]
+    where = "/".join(str(p) for p in e.absolute_path) or "(top level)"
+    return f"{where}: {one_line(e.message)}"
+
+
+def check_valid(validator, path, results):
+    try:
+        document = load_yaml(path)
+    except (OSError, yaml.YAMLError) as e:
+        results.fail(path, "cannot read YAML: " + one_line(e))
+        return None
+    error = first_error(validator, document)
+    if error is None:
+        results.ok(path, "valid")
+    else:
+        results.fail(path, "rejected by the schema, expected valid: " + error)
+    return document
+
+
+def check_rejected(validator, path, results):
+    try:
+        document = load_yaml(path)
+    except (OSError, yaml.YAMLError) as e:
+        results.fail(path, "not well-formed YAML (schema_bad files must parse and be rejected by the schema): "
+                     + one_line(e))
+        return
+    error = first_error(validator, document)
+    if error is None:
+        results.fail(path, "accepted by the schema, expected rejected")
+    else:
+        results.ok(path, "rejected as expected (" + error + ")")
+
+
+def check_scenes(source, results):
+    validator = load_schema(os.path.join(source, "schemas", "tactex-scene-1.schema.json"), results)
+    good = sorted(glob.glob(os.path.join(source, "configs", "scenes", "*.yaml")) +
+                  glob.glob(os.path.join(source, "tests", "fixtures", "scenes", "good", "*.yaml")))
+    bad = sorted(glob.glob(os.path.join(source, "tests", "fixtures", "scenes", "schema_bad", "*.yaml")))
+    if not good:
+        results.fail("scene examples", "no configs/scenes/*.yaml or tests/fixtures/scenes/good/*.yaml found")
+    if validator is None:
+        return
+    for path in good:
+        check_valid(validator, path, results)
+    for path in bad:
+        check_rejected(validator, path, results)
+
+
+def minimal_capture():
+    """A small valid capture document (the base the bad documents below break)."""
+    return {
+        "format": "tactex-capture/1",
+        "camera": {"width": 4, "height": 3, "fx": 5.0, "fy": 5.0, "cx": 1.5, "cy": 1.0, "depth_scale": 0.001},
+        "T_world_camera": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1],
+        "frames": [
+            {"index": 0, "state": 0, "depth": "depth/000000.png", "color": "color/000000.png", "time": 0.0},
+            {"index": 1, "state": 1, "depth": "depth/000001.png", "mask": "masks/000001.png", "time": 0.5},
+        ],
+        "actions": [{"after_state": 0, "type": "push", "start": [0.1, 0.0, 0.02], "force": 5.0, "object": "mug"}],
+        "objects": [{"id": "mug", "mask_value": 1, "symmetric": False}],
+        "ground_truth": {"poses": {"mug": [[0.1, 0, 0.05, 0, 0, 0, 1], [0.2, 0, 0.05, 0, 0, 0, 1]]}},
+    }
+
+
+def bad_captures(base):
+    """(name, document) pairs the capture schema must reject."""
+    def changed(edit):
+        document = copy.deepcopy(base)
+        edit(document)
+        return document
+
+    return [
+        ("unknown format version", changed(lambda d: d.update(format="tactex-capture/2"))),
+        ("missing format", changed(lambda d: d.pop("format"))),
+        ("missing frames", changed(lambda d: d.pop("frames"))),
+        ("empty frames", changed(lambda d: d.update(frames=[]))),
+        ("unknown top-level key", changed(lambda d: d.update(extra=1))),
+        ("unknown camera key", changed(lambda d: d["camera"].update(skew=0.0))),
+        ("missing depth_scale", changed(lambda d: d["camera"].pop("depth_scale"))),
+        ("zero width", changed(lambda d: d["camera"].update(width=0))),
+        ("frame without depth", changed(lambda d: d["frames"][0].pop("depth"))),
+        ("unknown frame key", changed(lambda d: d["frames"][0].update(exposure=3))),
+        ("T_world_camera of 15 numbers", changed(lambda d: d["T_world_camera"].pop())),
+        ("action value that is a mapping", changed(lambda d: d["actions"][0].update(force={"x": 1}))),
+        ("mask_value 0", changed(lambda d: d["objects"][0].update(mask_value=0))),
+        ("pose of 6 numbers", changed(lambda d: d["ground_truth"]["poses"]["mug"][0].pop())),
+    ]
+
+
+def render_capture(source, tactex, results):
+    """Runs `tactex render` into a temporary folder; returns (tmpdir, capture.yaml path) or None."""
+    scene = os.path.join(source, "configs", "scenes", "tabletop.yaml")
+    tmp = tempfile.TemporaryDirectory(prefix="tactex-schemas-")
+    out = os.path.join(tmp.name, "cap")
+    command = [tactex, "render", "--scene", scene, "--out", out, "--frames", "2", "--seed", "3"]
+    what = "tactex render"
+    try:
+        run = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             timeout=RENDER_TIMEOUT_S)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        results.fail(what, "cannot run " + " ".join(command) + ": " + one_line(e))
+        tmp.cleanup()
+        return None
+    if run.returncode != 0:
+        tail = one_line((run.stderr or run.stdout)[-400:])
+        results.fail(what, f"exit status {run.returncode}: {tail}")
+        tmp.cleanup()
+        return None
+    path = os.path.join(out, "capture.yaml")
+    if not os.path.isfile(path):
+        results.fail(what, "exited 0 but wrote no " + path)
+        tmp.cleanup()
+        return None
+    results.ok(what, "wrote " + path)
+    return tmp, path
+
+
+def check_captures(source, tactex, results):
+    validator = load_schema(os.path.join(source, "schemas", "tactex-capture-1.schema.json"), results)
+    rendered = render_capture(source, tactex, results)
+    if validator is None:
+        if rendered:
+            rendered[0].cleanup()
+        return
+    if rendered:
+        tmp, path = rendered
+        document = check_valid(validator, path, results)
+        if isinstance(document, dict):
+            root = os.path.dirname(path)
+            frames = document.get("frames") or []
+            missing = [f.get(key) for f in frames if isinstance(f, dict) for key in ("depth", "color", "mask")
+                       if isinstance(f.get(key), str) and not os.path.isfile(os.path.join(root, f[key]))]
+            if missing:
+                results.fail(path, "referenced image files missing: " + ", ".join(missing[:5]))
+            else:
+                results.ok(path, f"all images of {len(frames)} frames present")
+        tmp.cleanup()
+
+    base = minimal_capture()
+    error = first_error(validator, base)
+    if error is None:
+        results.ok("capture (hand-made minimal)", "valid")
+    else:
+        results.fail("capture (hand-made minimal)", "rejected by the schema, expected valid: " + error)
+    for name, document in bad_captures(base):
+        error = first_error(validator, document)
+        if error is None:
+            results.fail(f"capture (bad: {name})", "accepted by the schema, expected rejected")
+        else:
+            results.ok(f"capture (bad: {name})", "rejected as expected (" + error + ")")
+
+
+def main(argv):
+    if len(argv) != 3:
+        print(__doc__.strip().splitlines()[2], file=sys.stderr)
+        return 2
+    source, tactex = os.path.abspath(argv[1]), argv[2]
+    results = Results()
+    check_scenes(source, results)
+    check_captures(source, tactex, results)
+    print(f"schemas: {results.passed} passed, {results.failed} failed")
+    return 0 if results.failed == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
