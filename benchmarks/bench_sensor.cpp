@@ -62,10 +62,11 @@ void BM_FullFrame(benchmark::State& state) {
   sim::RgbdSensor sensor(*scene, settings);
   PoseJitter jitter(*scene);
   std::uint64_t seed = 0;
+  RgbdFrame frame;  // buffers reused from frame to frame, as in a sensor loop
   for (auto _ : state) {
     sensor.setObjectPoses(jitter.next());
     sensor.setSeed(++seed);
-    RgbdFrame frame = sensor.render(seed);
+    sensor.render(seed, 0.0, frame);
     benchmark::DoNotOptimize(frame.depth.data.data());
   }
   state.counters["triangles"] = static_cast<double>(triangleCount(*scene));

@@ -36,6 +36,9 @@ endfunction()
 
 tactex_module_tests(models LIBS tactex::models)
 tactex_module_tests(sim LIBS tactex::sim)
+tactex_module_tests(apps LIBS tactex::models)
+target_compile_definitions(tactex_apps_tests PRIVATE TACTEX_BINARY="$<TARGET_FILE:tactex>")
+add_dependencies(tactex_apps_tests tactex)
 
 # Schema checks run the reference JSON-Schema validator (Debian's python3-jsonschema).
 add_test(NAME schemas.validate_examples

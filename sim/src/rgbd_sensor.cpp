@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace tactex::sim {
@@ -25,6 +26,10 @@ RayCasterSettings casterSettings(const RgbdSensorSettings& s) {
   return c;
 }
 
+/// Baseline (m) the disparity noise is computed with; an ideal sensor (no projector, perhaps no
+/// baseline given) still quantises like a Kinect.
+double disparityBaseline(const SensorSpec& spec) { return std::abs(spec.baseline) > 0.0 ? std::abs(spec.baseline) : 0.075; }
+
 }  // namespace
 
 RgbdSensor::RgbdSensor(const Scene& scene, const RgbdSensorSettings& settings)
@@ -42,6 +47,13 @@ RgbdSensor::RgbdSensor(const Scene& scene, const RgbdSensorSettings& settings)
     surface_masks_.push_back(object.mask_value);
     mask_values_.push_back(object.mask_value);
   }
+  const size_t bins = static_cast<size_t>((spec_.max_range + 1.0) / kNoiseTableStep) + 1;
+  for (size_t b = 0; b < bins; ++b) {
+    const NoiseSplit split =
+        splitKinectNoise((static_cast<double>(b) + 0.5) * kNoiseTableStep, camera_.K.fx, disparityBaseline(spec_), settings_.noise);
+    static_sigma_.push_back(static_cast<float>(split.static_part));
+    temporal_sigma_.push_back(static_cast<float>(split.temporal));
+  }
 }
 
 void RgbdSensor::setObjectPoses(const std::vector<Isometry3>& T_world_objects) {
@@ -49,114 +61,112 @@ void RgbdSensor::setObjectPoses(const std::vector<Isometry3>& T_world_objects) {
 }
 
 RgbdFrame RgbdSensor::render(std::uint64_t frame_index, double time) {
+  RgbdFrame frame;
+  render(frame_index, time, frame);
+  return frame;
+}
+
+void RgbdSensor::render(std::uint64_t frame_index, double time, RgbdFrame& frame) {
   const bool structured_light = spec_.model == SensorSpec::Model::kStructuredLight;
   caster_.trace(camera_, structured_light ? spec_.baseline : 0.0, hits_);
 
   const int W = camera_.K.width, H = camera_.K.height;
   const bool noisy = spec_.noise == SensorSpec::Noise::kKinect;
   const NoiseSettings& ns = settings_.noise;
-  const std::uint64_t seed = settings_.seed;
-  const double focal = camera_.K.fx;
-  // The noise model needs a baseline for the disparity; an ideal sensor still quantises like one.
-  const double baseline = std::abs(spec_.baseline) > 0.0 ? std::abs(spec_.baseline) : 0.075;
+  const bool flicker = noisy && ns.edge_flicker;
   const float cos_grazing = static_cast<float>(std::cos(ns.grazing_limit_deg * M_PI / 180.0));
+  const float min_range = static_cast<float>(spec_.min_range), max_range = static_cast<float>(spec_.max_range);
+  const float jump_min = static_cast<float>(ns.edge_jump_min), jump_relative = static_cast<float>(ns.edge_jump_relative);
+  const double flicker_p = ns.edge_flicker_probability;
+  const std::uint64_t static_key = frameKey(settings_.seed, Stream::kStaticNoise, 0);
+  const std::uint64_t temporal_key = frameKey(settings_.seed, Stream::kTemporalNoise, frame_index);
+  const std::uint64_t flicker_key = frameKey(settings_.seed, Stream::kEdgeFlicker, frame_index);
+  const float fb = static_cast<float>(camera_.K.fx * disparityBaseline(spec_));  // px m
+  const float step = static_cast<float>(ns.disparity_step), inv_step = 1.0f / step;  // px
 
-  RgbdFrame frame;
   frame.time = time;
-  frame.depth = Image<float>(W, H, 0.0f);
-  frame.status = Image<DepthStatus>(W, H, DepthStatus::kNoMeasurement);
-  frame.color = Image<Rgb8>(W, H);
-  frame.instance = Image<std::uint16_t>(W, H, 0);
+  if (!frame.depth.sameSize(W, H)) frame.depth = Image<float>(W, H);
+  if (!frame.status.sameSize(W, H)) frame.status = Image<DepthStatus>(W, H);
+  if (!frame.color.sameSize(W, H)) frame.color = Image<Rgb8>(W, H);
+  if (!frame.instance.sameSize(W, H)) frame.instance = Image<std::uint16_t>(W, H);
   if (settings_.ground_truth_depth) frame.depth_ground_truth = hits_.z;
+  else frame.depth_ground_truth = Image<float>();
 
-  // 1. What the sensor could measure, noise-free: shadows, dropouts, range limits.
+  const Eigen::Vector3f light = settings_.light_direction.normalized().cast<float>();
+  const float ambient = static_cast<float>(settings_.ambient);
+  const float* z_hit = hits_.z.data.data();
+  const std::uint16_t* surface = hits_.surface.data.data();
+
+  // What the sensor could measure at pixel i, noise-free: shadows, dropouts, range limits.
   auto measurable = [&](size_t i) {
-    if (hits_.surface.data[i] == 0) return DepthStatus::kNoMeasurement;
+    if (surface[i] == 0) return DepthStatus::kNoMeasurement;
     if (hits_.shadowed.data[i]) return DepthStatus::kShadow;
     if (noisy && hits_.cos_incidence.data[i] < cos_grazing) return DepthStatus::kGrazing;
-    const float z = hits_.z.data[i];
-    if (z < spec_.min_range || z > spec_.max_range) return DepthStatus::kOutOfRange;
+    if (z_hit[i] < min_range || z_hit[i] > max_range) return DepthStatus::kOutOfRange;
     return DepthStatus::kValid;
   };
-  for (size_t i = 0; i < frame.status.size(); ++i) {
-    frame.status.data[i] = measurable(i);
-    if (frame.status.data[i] == DepthStatus::kValid) frame.depth.data[i] = hits_.z.data[i];
-  }
 
-  // 2. Edge flicker (thesis Sec. 3.3, Fig. 5.13): a pixel on a depth discontinuity shows, frame by
-  //    frame at random, the depth on the other side of the jump (its neighbour's), or its own.
-  if (noisy && ns.edge_flicker) {
-    const Image<float> clean_depth = frame.depth;
-    const Image<DepthStatus> clean_status = frame.status;
-    for (int v = 0; v < H; ++v) {
-      for (int u = 0; u < W; ++u) {
-        const size_t i = frame.depth.index(u, v);
-        if (hits_.surface.data[i] == 0) continue;
-        const float z = hits_.z.data[i];
-        const float threshold = static_cast<float>(std::max(ns.edge_jump_min, ns.edge_jump_relative * z));
+  for (int v = 0; v < H; ++v) {
+    for (int u = 0; u < W; ++u) {
+      const size_t i = static_cast<size_t>(v) * W + u;
+      const std::uint16_t s = surface[i];
+
+      // Colour (Lambertian with an ambient term; shade <= 1) and the ground-truth instance mask.
+      frame.instance.data[i] = surface_masks_[s];
+      const Rgb8 base = surface_colors_[s];
+      if (s == 0) {
+        frame.color.data[i] = base;
+        frame.status.data[i] = DepthStatus::kNoMeasurement;
+        frame.depth.data[i] = 0.0f;
+        continue;
+      }
+      const float shade = ambient + (1.0f - ambient) * std::max(0.0f, hits_.normal.data[i].dot(light));
+      frame.color.data[i] = Rgb8{static_cast<std::uint8_t>(base.r * shade + 0.5f),
+                                 static_cast<std::uint8_t>(base.g * shade + 0.5f),
+                                 static_cast<std::uint8_t>(base.b * shade + 0.5f)};
+
+      DepthStatus status = measurable(i);
+      float z = z_hit[i];
+
+      // Edge flicker (thesis Sec. 3.3, Fig. 5.13): a pixel on a depth discontinuity shows, frame by
+      // frame at random, what its neighbour across the jump measures, or its own depth.
+      if (flicker) {
+        const float threshold = std::max(jump_min, jump_relative * z);
         size_t other = i;
         float largest = threshold;
-        const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
-        for (int k = 0; k < 4; ++k) {
-          const int un = u + du[k], vn = v + dv[k];
-          if (!frame.depth.contains(un, vn)) continue;
-          const size_t j = frame.depth.index(un, vn);
-          // A neighbour that hit nothing is "infinitely far": the pixel may drop out.
-          const float jump = hits_.surface.data[j] == 0 ? std::numeric_limits<float>::infinity()
-                                                        : std::abs(hits_.z.data[j] - z);
+        auto consider = [&](size_t j) {
+          // A neighbour that hit nothing counts as infinitely far: the pixel may drop out.
+          const float jump = surface[j] == 0 ? std::numeric_limits<float>::infinity() : std::abs(z_hit[j] - z);
           if (jump > largest) {
             largest = jump;
             other = j;
           }
-        }
-        if (other == i) continue;
-        if (toUniform(counterHash(seed, Stream::kEdgeFlicker, frame_index, i)) < ns.edge_flicker_probability) {
-          frame.depth.data[i] = clean_depth.data[other];
-          frame.status.data[i] = clean_status.data[other];
+        };
+        if (u + 1 < W) consider(i + 1);
+        if (u > 0) consider(i - 1);
+        if (v + 1 < H) consider(i + W);
+        if (v > 0) consider(i - W);
+        if (other != i && toUniform(pixelHash(flicker_key, i)) < flicker_p) {
+          status = measurable(other);
+          z = z_hit[other];
         }
       }
-    }
-  }
 
-  // 3. Axial noise (noise_model.hpp): static pattern error + temporal error, then disparity quantisation.
-  if (noisy) {
-    const double fb = focal * baseline;
-    const double step = ns.disparity_step;
-    for (size_t i = 0; i < frame.depth.size(); ++i) {
-      if (frame.status.data[i] != DepthStatus::kValid) continue;
-      const double z = frame.depth.data[i];
-      const NoiseSplit split = splitKinectNoise(z, focal, baseline, ns);
-      const double z_noisy = z + split.static_part * toStandardNormal(counterHash(seed, Stream::kStaticNoise, 0, i)) +
-                             split.temporal * toStandardNormal(counterHash(seed, Stream::kTemporalNoise, frame_index, i));
-      const double disparity = std::round(fb / z_noisy / step) * step;  // px
-      const double z_out = disparity > 0.0 ? fb / disparity : 0.0;
-      if (z_out < spec_.min_range || z_out > spec_.max_range) {
-        frame.status.data[i] = DepthStatus::kOutOfRange;
-        frame.depth.data[i] = 0.0f;
-      } else {
-        frame.depth.data[i] = static_cast<float>(z_out);
+      // Axial noise (noise_model.hpp): static pattern error + temporal error, then quantisation of
+      // the disparity d = f b / z to `disparity_step` pixels.
+      if (status == DepthStatus::kValid && noisy) {
+        const size_t bin = std::min(static_cast<size_t>(z * (1.0 / kNoiseTableStep)), static_sigma_.size() - 1);
+        const float z_noisy = z + static_sigma_[bin] * toStandardNormal(pixelHash(static_key, i)) +
+                              temporal_sigma_[bin] * toStandardNormal(pixelHash(temporal_key, i));
+        // Round to the nearest step (the value is positive, so truncating x + 0.5 rounds).
+        const float steps = static_cast<float>(static_cast<std::int64_t>(fb / z_noisy * inv_step + 0.5f));
+        z = steps > 0.0f ? fb / (steps * step) : 0.0f;
+        if (z < min_range || z > max_range) status = DepthStatus::kOutOfRange;
       }
+      frame.status.data[i] = status;
+      frame.depth.data[i] = status == DepthStatus::kValid ? z : 0.0f;
     }
   }
-
-  // 4. Colour (Lambertian with an ambient term) and the ground-truth instance mask.
-  const Eigen::Vector3f light = settings_.light_direction.normalized().cast<float>();
-  const float ambient = static_cast<float>(settings_.ambient);
-  for (size_t i = 0; i < frame.color.size(); ++i) {
-    const std::uint16_t s = hits_.surface.data[i];
-    frame.instance.data[i] = surface_masks_[s];
-    const Rgb8 base = surface_colors_[s];
-    if (s == 0) {
-      frame.color.data[i] = base;
-      continue;
-    }
-    const float shade = ambient + (1.0f - ambient) * std::max(0.0f, hits_.normal.data[i].dot(light));
-    auto channel = [shade](std::uint8_t c) {
-      return static_cast<std::uint8_t>(std::min(255.0f, std::round(static_cast<float>(c) * shade)));
-    };
-    frame.color.data[i] = Rgb8{channel(base.r), channel(base.g), channel(base.b)};
-  }
-  return frame;
 }
 
 }  // namespace tactex::sim

@@ -18,8 +18,14 @@ inline std::uint64_t mix64(std::uint64_t x) {
 /// Named independent streams of draws.
 enum class Stream : std::uint64_t { kStaticNoise = 1, kTemporalNoise = 2, kEdgeFlicker = 3 };
 
+/// Key of one (seed, stream, frame): hoisted out of per-pixel loops.
+inline std::uint64_t frameKey(std::uint64_t seed, Stream stream, std::uint64_t frame) {
+  return mix64(mix64(seed ^ (static_cast<std::uint64_t>(stream) << 56)) ^ frame);
+}
+inline std::uint64_t pixelHash(std::uint64_t frame_key, std::uint64_t pixel) { return mix64(frame_key ^ pixel); }
+
 inline std::uint64_t counterHash(std::uint64_t seed, Stream stream, std::uint64_t frame, std::uint64_t pixel) {
-  return mix64(mix64(mix64(seed ^ (static_cast<std::uint64_t>(stream) << 56)) ^ frame) ^ pixel);
+  return pixelHash(frameKey(seed, stream, frame), pixel);
 }
 
 /// Uniform in [0, 1) with 53 random bits.

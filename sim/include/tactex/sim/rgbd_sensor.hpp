@@ -40,6 +40,8 @@ class RgbdSensor {
   /// Renders frame number `frame_index` (temporal noise and flicker are drawn per frame index; the
   /// static noise only per seed) at time `time` (s).
   RgbdFrame render(std::uint64_t frame_index, double time = 0.0);
+  /// The same into `frame`, reusing its buffers (a sensor loop allocates once).
+  void render(std::uint64_t frame_index, double time, RgbdFrame& frame);
 
   const RgbdSensorSettings& settings() const { return settings_; }
   const PinholeCamera& camera() const { return camera_; }
@@ -55,6 +57,9 @@ class RgbdSensor {
   std::vector<Rgb8> surface_colors_;         // by RayHits::surface
   std::vector<std::uint16_t> surface_masks_;  // by RayHits::surface
   std::vector<std::uint16_t> mask_values_;
+  // Noise split tabulated over z-depth in kNoiseTableStep bins (noise_model.hpp).
+  static constexpr double kNoiseTableStep = 0.001;  // m
+  std::vector<float> static_sigma_, temporal_sigma_;
 };
 
 }  // namespace tactex::sim

@@ -1,0 +1,101 @@
+// The `tactex` command as a user meets it: help, rendering, and bad input (one-line error naming the
+// file, non-zero exit, nothing half-written).
+
+#include <tactex/models/capture.hpp>
+#include <tactex_test/fixtures.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace tactex {
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult tactex(const std::string& args) {
+  const std::string command = std::string(TACTEX_BINARY) + " " + args + " 2>&1";
+  CommandResult run;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return run;
+  std::array<char, 4096> buffer{};
+  size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.output.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Cli, EverySubcommandHasHelp) {
+  for (const char* sub : {"render", "demo"}) {
+    const CommandResult run = tactex(std::string(sub) + " --help");
+    EXPECT_EQ(run.exit_code, 0) << sub;
+    EXPECT_NE(run.output.find("--out"), std::string::npos) << sub << ": " << run.output;
+  }
+  EXPECT_NE(tactex("").exit_code, 0);  // a subcommand is required
+}
+
+TEST(Cli, RenderWritesACaptureWithPreviewsAndIsDeterministic) {
+  const fs::path dir = test::scratchFolder("render");
+  const std::string scene = test::sourcePath("configs/scenes/tabletop.yaml");
+  for (const char* name : {"a", "b"}) {
+    const CommandResult run = tactex("render --scene " + scene + " --out " + (dir / name).string() + " --frames 3 --seed 9");
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+  }
+  const Capture capture = readCapture((dir / "a").string());
+  ASSERT_EQ(capture.frames.size(), 3u);
+  EXPECT_EQ(capture.objects.size(), 5u);
+  EXPECT_TRUE(capture.T_world_camera.has_value());
+  for (const char* picture : {"color_state000.png", "depth_state000.png", "mask_state000.png", "overview_state000.png"})
+    EXPECT_TRUE(fs::is_regular_file(dir / "a" / "preview" / picture)) << picture;
+  // Same scene and seed: the same bytes.
+  EXPECT_EQ(readFile(dir / "a" / capture.frames[2].depth), readFile(dir / "b" / capture.frames[2].depth));
+  EXPECT_EQ(readFile(dir / "a" / "capture.yaml"), readFile(dir / "b" / "capture.yaml"));
+  // Another seed: other depth.
+  ASSERT_EQ(tactex("render --scene " + scene + " --out " + (dir / "c").string() + " --seed 10").exit_code, 0);
+  EXPECT_NE(readFile(dir / "a" / capture.frames[0].depth), readFile(dir / "c" / capture.frames[0].depth));
+}
+
+TEST(Cli, BadSceneIsOneLineNamingTheFileAndWritesNothing) {
+  const fs::path dir = test::scratchFolder("bad");
+  const fs::path scene = dir / "broken.yaml";
+  std::ofstream(scene) << "objects:\n  - id: a\n    shape: {type: box, size: [0.1, 0.1]}\n    pose: {x: 0, y: 0}\n";
+  const fs::path out = dir / "out";
+  const CommandResult run = tactex("render --scene " + scene.string() + " --out " + out.string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+  EXPECT_NE(run.output.find("broken.yaml:3"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("objects[0].shape.size"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& entry : fs::directory_iterator(dir))  // no staging folder left behind
+    EXPECT_EQ(entry.path().filename().string().find(".out"), std::string::npos) << entry.path();
+
+  const CommandResult missing = tactex("render --scene " + (dir / "nope.yaml").string() + " --out " + out.string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("nope.yaml"), std::string::npos) << missing.output;
+  const CommandResult frames = tactex("render --scene " + test::sourcePath("configs/scenes/tabletop.yaml") + " --out " +
+                            out.string() + " --frames 0");
+  EXPECT_NE(frames.exit_code, 0);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace tactex
