@@ -64,19 +64,11 @@ Image<Rgb8> sideBySide(const std::vector<Image<Rgb8>>& images, int gap, Rgb8 gap
 }
 
 Rgb8 instanceColor(std::uint16_t mask_value) {
-  const double hue = std::fmod(mask_value * 137.508, 360.0) / 60.0;  // golden angle, degrees -> sextant
-  const double x = 1.0 - std::abs(std::fmod(hue, 2.0) - 1.0);
-  double r = 0, g = 0, b = 0;
-  switch (static_cast<int>(hue)) {
-    case 0: r = 1; g = x; break;
-    case 1: r = x; g = 1; break;
-    case 2: g = 1; b = x; break;
-    case 3: g = x; b = 1; break;
-    case 4: r = x; b = 1; break;
-    default: r = 1; b = x; break;
-  }
-  auto to8 = [](double c) { return static_cast<std::uint8_t>(std::lround(40 + 215 * c)); };
-  return {to8(r), to8(g), to8(b)};
+  // A qualitative palette (Tableau 10 without its grey), cycled: neighbouring values stay distinct.
+  static constexpr Rgb8 kPalette[] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}, {148, 103, 189},
+                                      {140, 86, 75},  {227, 119, 194}, {188, 189, 34}, {23, 190, 207}};
+  constexpr size_t n = sizeof(kPalette) / sizeof(kPalette[0]);
+  return kPalette[(mask_value + n - 1) % n];
 }
 
 Image<Rgb8> maskOverlay(const Image<Rgb8>& color, const Image<std::uint16_t>& instance, double alpha) {

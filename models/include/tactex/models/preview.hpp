@@ -27,7 +27,7 @@ Image<Rgb8> maskOverlay(const Image<Rgb8>& color, const Image<std::uint16_t>& in
 /// Images of one height placed left to right, separated by `gap` pixels of `gap_color`.
 Image<Rgb8> sideBySide(const std::vector<Image<Rgb8>>& images, int gap = 4, Rgb8 gap_color = {255, 255, 255});
 
-/// A distinct colour for a mask value (golden-angle hue steps).
+/// A distinct colour for a mask value (a 9-colour qualitative palette, cycled).
 Rgb8 instanceColor(std::uint16_t mask_value);
 
 /// Turbo colour map (Mikhailov 2019, polynomial approximation), t in [0, 1].
