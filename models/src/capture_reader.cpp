@@ -1,308 +1,171 @@
-// readCapture: reads and checks capture.yaml (tactex-capture/1). Every defect is an InputError
-// "PATH[:LINE]: problem" on one line.
+// readCapture: reads and checks capture.yaml (tactex-capture/1) with yaml_check. Every defect is an
+// InputError on one line, "PATH:LINE: KEY.PATH: problem".
+
+#include "yaml_check.hpp"
 
 #include <tactex/models/capture.hpp>
 #include <tactex/models/error.hpp>
 
-#include <yaml-cpp/yaml.h>
-
-#include <cerrno>
+#include <algorithm>
+#include <array>
 #include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <filesystem>
-#include <limits>
-#include <regex>
-#include <set>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
 
 namespace fs = std::filesystem;
 
 namespace tactex {
-
 namespace {
 
-std::string oneLine(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  return s;
-}
+using namespace yaml_check;
 
-bool isQuoted(const YAML::Node& n) { return n.Tag() == "!"; }
-
-/// Reads capture.yaml with the file's path and line numbers in every message.
-class Reader {
- public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& problem) const {
-    const YAML::Mark mark = at.Mark();
-    const std::string where = mark.is_null() ? path_ : path_ + ":" + std::to_string(mark.line + 1);
-    throw InputError(where, oneLine(problem));
-  }
-
-  void requireMap(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsMap()) fail(n, what + " must be a mapping");
-  }
-  void requireSeq(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsSequence()) fail(n, what + " must be a list");
-  }
-
-  /// Fails on keys outside `allowed`; returns nothing, just checks.
-  void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& what) const {
-    for (const auto& kv : map) {
-      if (!kv.first.IsScalar()) fail(kv.first, what + ": keys must be plain names");
-      const std::string key = kv.first.as<std::string>();
-      if (allowed.count(key) == 0) {
-        std::string list;
-        for (const std::string& k : allowed) list += (list.empty() ? "" : ", ") + k;
-        fail(kv.first, "unknown key '" + key + "' in " + what + " (allowed: " + list + ")");
-      }
-    }
-  }
-
-  YAML::Node required(const YAML::Node& map, const std::string& key, const std::string& what) const {
-    const YAML::Node n = map[key];
-    if (!n) fail(map, what + " has no '" + key + "'");
-    return n;
-  }
-
-  static bool numberText(const YAML::Node& n, double* out) {
-    static const std::regex kNumber(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
-    if (!n.IsScalar() || isQuoted(n)) return false;
-    const std::string& s = n.Scalar();
-    if (!std::regex_match(s, kNumber)) return false;
-    const double x = std::strtod(s.c_str(), nullptr);
-    if (!std::isfinite(x)) return false;
-    if (out != nullptr) *out = x;
-    return true;
-  }
-
-  double number(const YAML::Node& n, const std::string& what) const {
-    double x = 0;
-    if (!numberText(n, &x)) fail(n, what + " must be a finite number" + found(n));
-    return x;
-  }
-
-  long long integer(const YAML::Node& n, const std::string& what, long long lo, long long hi) const {
-    static const std::regex kInt(R"([-+]?[0-9]+)");
-    if (!n.IsScalar() || isQuoted(n) || !std::regex_match(n.Scalar(), kInt))
-      fail(n, what + " must be an integer" + found(n));
-    errno = 0;
-    const long long v = std::strtoll(n.Scalar().c_str(), nullptr, 10);
-    if (errno != 0 || v < lo || v > hi)
-      fail(n, what + " must be in " + std::to_string(lo) + ".." + std::to_string(hi) + found(n));
-    return v;
-  }
-
-  int intValue(const YAML::Node& n, const std::string& what, long long lo) const {
-    return static_cast<int>(integer(n, what, lo, std::numeric_limits<int>::max()));
-  }
-
-  std::string text(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, what + " must be a string");
-    return n.Scalar();
-  }
-
-  bool boolean(const YAML::Node& n, const std::string& what) const {
-    bool b = false;
-    if (!n.IsScalar() || isQuoted(n) || !YAML::convert<bool>::decode(n, b)) fail(n, what + " must be true or false" + found(n));
-    return b;
-  }
-
-  std::vector<double> numbers(const YAML::Node& n, const std::string& what, size_t count) const {
-    if (!n.IsSequence() || n.size() != count)
-      fail(n, what + " must be a list of " + std::to_string(count) + " numbers" + found(n));
-    std::vector<double> out;
-    for (const YAML::Node& x : n) out.push_back(number(x, what));
-    return out;
-  }
-
-  static std::string found(const YAML::Node& n) {
-    if (n.IsScalar()) return ", found '" + n.Scalar() + "'";
-    if (n.IsSequence()) return ", found a list of " + std::to_string(n.size());
-    if (n.IsMap()) return ", found a mapping";
-    if (n.IsNull()) return ", found nothing (null)";
-    return "";
-  }
-
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
-
-void readFormat(const Reader& r, const YAML::Node& root) {
-  const YAML::Node format = root["format"];
-  if (!format) r.fail(root, std::string("no 'format' key: not a capture file (expected format: ") + kCaptureFormat + ")");
-  const std::string value = r.text(format, "format");
+void readFormat(const Map& root) {
+  const std::optional<Value> format = root.get("format");
+  if (!format)
+    fail(root.self(), std::string("no 'format' key: not a capture file (expected format: ") + kCaptureFormat + ")");
+  const std::string value = text(*format);
   if (value == kCaptureFormat) return;
   if (value.rfind("tactex-capture/", 0) == 0)
-    r.fail(format, "unsupported capture format version '" + value + "' (this build reads " + kCaptureFormat + ")");
-  r.fail(format, "format is '" + value + "', not a capture (expected " + kCaptureFormat + ")");
+    fail(*format, "unsupported capture format version '" + value + "' (this build reads " + kCaptureFormat + ")");
+  fail(*format, "'" + value + "' is not a capture format (expected " + kCaptureFormat + ")");
 }
 
-void readCamera(const Reader& r, const YAML::Node& root, Capture& c) {
-  const YAML::Node cam = r.required(root, "camera", "capture.yaml");
-  r.requireMap(cam, "camera");
-  r.checkKeys(cam, {"width", "height", "fx", "fy", "cx", "cy", "depth_scale"}, "camera");
-  c.intrinsics.width = r.intValue(r.required(cam, "width", "camera"), "camera width", 1);
-  c.intrinsics.height = r.intValue(r.required(cam, "height", "camera"), "camera height", 1);
-  for (const char* key : {"fx", "fy"}) {
-    const YAML::Node n = r.required(cam, key, "camera");
-    const double v = r.number(n, std::string("camera ") + key);
-    if (!(v > 0)) r.fail(n, std::string("camera ") + key + " must be positive");
-    (key[1] == 'x' ? c.intrinsics.fx : c.intrinsics.fy) = v;
-  }
-  c.intrinsics.cx = r.number(r.required(cam, "cx", "camera"), "camera cx");
-  c.intrinsics.cy = r.number(r.required(cam, "cy", "camera"), "camera cy");
-  const YAML::Node scale = r.required(cam, "depth_scale", "camera");
-  c.depth_scale = r.number(scale, "camera depth_scale");
-  if (!(c.depth_scale > 0)) r.fail(scale, "camera depth_scale must be positive (metres per depth unit)");
+void readCamera(const Value& v, Capture& c) {
+  const Map m(v, {"width", "height", "fx", "fy", "cx", "cy", "depth_scale"});
+  Intrinsics& K = c.intrinsics;
+  K.width = integer(m.require("width"), Bound::kPositive);    // pixels
+  K.height = integer(m.require("height"), Bound::kPositive);  // pixels
+  K.fx = number(m.require("fx"), Bound::kPositive);           // pixels
+  K.fy = number(m.require("fy"), Bound::kPositive);           // pixels
+  K.cx = number(m.require("cx"));                             // pixels
+  K.cy = number(m.require("cy"));                             // pixels
+  c.depth_scale = number(m.require("depth_scale"), Bound::kPositive);  // m per depth unit
 }
 
-void readTransform(const Reader& r, const YAML::Node& root, Capture& c) {
-  const YAML::Node n = root["T_world_camera"];
-  if (!n || n.IsNull()) return;
-  const std::vector<double> v = r.numbers(n, "T_world_camera (4x4, row-major)", 16);
+/// Omitted or null: unknown.
+void readTransform(const std::optional<Value>& v, Capture& c) {
+  if (!v || v->node.IsNull()) return;
+  const std::vector<double> x = numbers(*v, 16);  // 4x4, row-major
   std::array<double, 16> m{};
-  std::copy(v.begin(), v.end(), m.begin());
+  std::copy(x.begin(), x.end(), m.begin());
   try {
     c.T_world_camera = fromRowMajor(m);
   } catch (const std::invalid_argument& e) {
-    r.fail(n, std::string("T_world_camera is not a rigid transform: ") + e.what());
+    fail(*v, std::string("not a rigid transform: ") + e.what());
   }
 }
 
-std::string framePath(const Reader& r, const YAML::Node& n, const std::string& what, const std::string& root) {
-  const std::string rel = r.text(n, what);
-  if (rel.empty()) r.fail(n, what + " is empty");
-  if (fs::path(rel).is_absolute()) r.fail(n, what + " must be a path relative to the capture folder, found " + rel);
-  const std::string full = (fs::path(root) / rel).lexically_normal().string();
+/// An image path relative to the capture folder, naming a file that exists.
+std::string framePath(const Value& v) {
+  const std::string rel = text(v);
+  if (fs::path(rel).is_absolute()) fail(v, "must be a path relative to the capture folder (got " + rel + ")");
+  const fs::path full = (v.source->dir / rel).lexically_normal();
   std::error_code ec;
-  if (!fs::is_regular_file(full, ec)) {
-    const int line = n.Mark().is_null() ? 0 : n.Mark().line + 1;
-    throw InputError(full, what + " not found (listed in " + r.path() + (line > 0 ? ":" + std::to_string(line) : "") + ")");
-  }
+  if (!fs::is_regular_file(full, ec)) fail(v, "file not found: " + full.string());
   return rel;
 }
 
-void readFrames(const Reader& r, const YAML::Node& root, Capture& c) {
-  const YAML::Node frames = r.required(root, "frames", "capture.yaml");
-  r.requireSeq(frames, "frames");
-  if (frames.size() == 0) r.fail(frames, "frames is empty: a capture needs at least one frame");
+void readFrames(const Value& v, Capture& c) {
+  const std::vector<Value> frames = items(v, "frames");
+  if (frames.empty()) fail(v, "a capture needs at least one frame (frames is empty)");
   int previous_state = 0;
-  for (const YAML::Node& f : frames) {
-    const std::string name = "frame " + std::to_string(c.frames.size());
-    r.requireMap(f, name);
-    r.checkKeys(f, {"index", "state", "depth", "color", "mask", "time"}, name);
+  for (const Value& f : frames) {
+    const Map m(f, {"index", "state", "depth", "color", "mask", "time"});
     CaptureFrameInfo info;
-    const YAML::Node index = r.required(f, "index", name);
-    info.index = r.intValue(index, name + " index", 0);
+    const Value index = m.require("index");
+    info.index = integer(index, Bound::kNonNegative);
     if (info.index != static_cast<int>(c.frames.size()))
-      r.fail(index, name + " has index " + std::to_string(info.index) + ": frames must be numbered 0, 1, 2, ... in order");
-    const YAML::Node state = r.required(f, "state", name);
-    info.state = r.intValue(state, name + " state", 0);
+      fail(index, "frames must be numbered 0, 1, 2, ... in order (got " + std::to_string(info.index) + ")");
+    const Value state = m.require("state");
+    info.state = integer(state, Bound::kNonNegative);
     if (info.state < previous_state)
-      r.fail(state, name + " has state " + std::to_string(info.state) + " after state " +
-                        std::to_string(previous_state) + ": states must not decrease");
+      fail(state, "states must not decrease (got " + std::to_string(info.state) + " after " +
+                      std::to_string(previous_state) + ")");
     previous_state = info.state;
-    info.depth = framePath(r, r.required(f, "depth", name), name + " depth image", c.root);
-    if (f["color"]) info.color = framePath(r, f["color"], name + " colour image", c.root);
-    if (f["mask"]) info.mask = framePath(r, f["mask"], name + " mask image", c.root);
-    if (f["time"]) info.time = r.number(f["time"], name + " time");
+    info.depth = framePath(m.require("depth"));
+    if (const auto color = m.get("color")) info.color = framePath(*color);
+    if (const auto mask = m.get("mask")) info.mask = framePath(*mask);
+    info.time = m.number("time", info.time);  // s
     c.frames.push_back(info);
   }
 }
 
-void readActions(const Reader& r, const YAML::Node& root, Capture& c) {
-  const YAML::Node actions = root["actions"];
-  if (!actions) return;
-  r.requireSeq(actions, "actions");
-  const int states = c.stateCount();
-  for (const YAML::Node& a : actions) {
-    const std::string name = "action " + std::to_string(c.actions.size());
-    r.requireMap(a, name);
+/// Actions: after_state, type, and any other keys as parameters (numbers, lists of numbers, strings).
+void readActions(const Value& v, Capture& c) {
+  const int last_state = c.stateCount() - 1;
+  for (const Value& a : items(v, "actions")) {
+    const Map m(a, Map::Keys::kAnyText);
     CaptureAction action;
-    const YAML::Node after = r.required(a, "after_state", name);
-    action.after_state = r.intValue(after, name + " after_state", 0);
-    if (action.after_state + 1 >= states)
-      r.fail(after, name + " after_state " + std::to_string(action.after_state) + ": no later state follows (the last "
-                        "state is " + std::to_string(states - 1) + ")");
-    action.type = r.text(r.required(a, "type", name), name + " type");
-    if (action.type.empty()) r.fail(a, name + " has an empty type");
-    for (const auto& kv : a) {
-      if (!kv.first.IsScalar()) r.fail(kv.first, name + ": keys must be plain names");
-      const std::string key = kv.first.Scalar();
-      if (key == "after_state" || key == "type") continue;
-      const YAML::Node& v = kv.second;
-      double x = 0;
-      if (Reader::numberText(v, &x)) {
-        action.numbers[key] = {x};
-      } else if (v.IsSequence()) {
-        std::vector<double>& list = action.numbers[key];
-        for (const YAML::Node& e : v) list.push_back(r.number(e, name + " " + key + " element"));
-      } else if (v.IsScalar()) {
-        action.text[key] = v.Scalar();
+    const Value after = m.require("after_state");
+    action.after_state = integer(after, Bound::kNonNegative);
+    if (action.after_state >= last_state)
+      fail(after, "no later state follows state " + std::to_string(action.after_state) + " (the last state is " +
+                      std::to_string(last_state) + ")");
+    action.type = text(m.require("type"));
+    for (const Map::Entry& e : m.entries()) {
+      if (e.key == "after_state" || e.key == "type") continue;
+      if (isNumber(e.value.node)) {
+        action.numbers[e.key] = {number(e.value)};
+      } else if (e.value.node.IsSequence()) {
+        std::vector<double>& list = action.numbers[e.key];
+        for (const Value& x : items(e.value, "numbers")) list.push_back(number(x));
+      } else if (isText(e.value.node)) {
+        action.text[e.key] = e.value.node.Scalar();  // may be empty
       } else {
-        r.fail(v, name + " " + key + " must be a number, a list of numbers or a string" + Reader::found(v));
+        fail(e.value, "expected a number, a list of numbers or a string, got " + describe(e.value.node));
       }
     }
     c.actions.push_back(action);
   }
 }
 
-void readObjects(const Reader& r, const YAML::Node& root, Capture& c) {
-  const YAML::Node objects = root["objects"];
-  if (!objects) return;
-  r.requireSeq(objects, "objects");
-  std::set<std::string> ids;
-  std::set<int> values;
-  for (const YAML::Node& o : objects) {
-    const std::string name = "object " + std::to_string(c.objects.size());
-    r.requireMap(o, name);
-    r.checkKeys(o, {"id", "mask_value", "symmetric"}, name);
+void readObjects(const Value& v, Capture& c) {
+  for (const Value& o : items(v, "objects")) {
+    const Map m(o, {"id", "mask_value", "symmetric"});
     CaptureObject object;
-    const YAML::Node id = r.required(o, "id", name);
-    object.id = r.text(id, name + " id");
-    if (object.id.empty()) r.fail(id, name + " has an empty id");
-    if (!ids.insert(object.id).second) r.fail(id, "object id '" + object.id + "' appears twice");
-    const YAML::Node mask = r.required(o, "mask_value", name);
-    object.mask_value = static_cast<std::uint16_t>(r.integer(mask, name + " mask_value", 1, 65535));
-    if (!values.insert(object.mask_value).second)
-      r.fail(mask, "mask_value " + std::to_string(object.mask_value) + " is used by two objects");
-    if (o["symmetric"]) object.symmetric = r.boolean(o["symmetric"], name + " symmetric");
+    const Value id = m.require("id");
+    object.id = text(id);
+    for (size_t j = 0; j < c.objects.size(); ++j)
+      if (c.objects[j].id == object.id)
+        fail(id, "duplicate id '" + object.id + "' (also objects[" + std::to_string(j) + "])");
+    const Value mask = m.require("mask_value");
+    object.mask_value = static_cast<std::uint16_t>(integer(mask, 1, 65535));
+    for (size_t j = 0; j < c.objects.size(); ++j)
+      if (c.objects[j].mask_value == object.mask_value)
+        fail(mask, "duplicate mask_value " + std::to_string(object.mask_value) + " (also objects[" +
+                       std::to_string(j) + "])");
+    object.symmetric = m.boolean("symmetric", object.symmetric);
     c.objects.push_back(object);
   }
 }
 
-void readGroundTruth(const Reader& r, const YAML::Node& root, Capture& c) {
-  const YAML::Node gt = root["ground_truth"];
-  if (!gt) return;
-  r.requireMap(gt, "ground_truth");
-  r.checkKeys(gt, {"poses"}, "ground_truth");
-  const YAML::Node poses = gt["poses"];
+/// ground_truth.poses: object id -> one [x, y, z, qx, qy, qz, qw] per state.
+void readGroundTruth(const Value& v, Capture& c) {
+  const std::optional<Value> poses = Map(v, {"poses"}).get("poses");
   if (!poses) return;
-  r.requireMap(poses, "ground_truth poses");
+  const Map by_id(*poses, Map::Keys::kAnyText);
   const int states = c.stateCount();
-  for (const auto& kv : poses) {
-    const std::string id = r.text(kv.first, "ground_truth poses key");
-    bool known = false;
-    for (const CaptureObject& o : c.objects) known = known || o.id == id;
-    if (!known) r.fail(kv.first, "ground-truth poses for '" + id + "', which is not listed in objects");
-    const YAML::Node& list = kv.second;
-    const std::string what = "ground-truth poses of '" + id + "'";
-    r.requireSeq(list, what);
+  for (const Map::Entry& e : by_id.entries()) {
+    const auto listed = [&](const CaptureObject& o) { return o.id == e.key; };
+    if (std::none_of(c.objects.begin(), c.objects.end(), listed))
+      fail(e.value, "'" + e.key + "' is not listed in objects");
+    const std::vector<Value> list = items(e.value, "poses");
     if (static_cast<int>(list.size()) != states)
-      r.fail(list, what + ": " + std::to_string(list.size()) + " poses for " + std::to_string(states) +
-                       " states (one [x, y, z, qx, qy, qz, qw] per state)");
-    std::vector<PoseVector>& out = c.ground_truth_poses[id];
-    for (const YAML::Node& p : list) {
-      const std::vector<double> v = r.numbers(p, what + " entry [x, y, z, qx, qy, qz, qw]", 7);
+      fail(e.value, std::to_string(list.size()) + " poses for " + std::to_string(states) +
+                        " states (one [x, y, z, qx, qy, qz, qw] per state)");
+    std::vector<PoseVector>& out = c.ground_truth_poses[e.key];
+    for (const Value& p : list) {
+      const std::vector<double> x = numbers(p, 7);
       PoseVector pose{};
-      std::copy(v.begin(), v.end(), pose.begin());
-      const double norm = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
+      std::copy(x.begin(), x.end(), pose.begin());
+      const double norm = std::sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]);
       if (std::abs(norm - 1.0) > 1e-6)
-        r.fail(p, what + ": quaternion (qx, qy, qz, qw) is not unit length (norm " + std::to_string(norm) + ")");
+        fail(p, "quaternion (qx, qy, qz, qw) is not unit length (norm " + std::to_string(norm) + ")");
       out.push_back(pose);
     }
   }
@@ -318,33 +181,18 @@ Capture readCapture(const std::string& folder) {
     throw InputError(file.string(), fs::exists(given, ec) && fs::is_directory(given, ec)
                                         ? "not a capture folder (no capture.yaml)"
                                         : "capture not found");
-  const Reader r(file.string());
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::ParserException& e) {
-    const std::string where = e.mark.is_null() ? file.string() : file.string() + ":" + std::to_string(e.mark.line + 1);
-    throw InputError(where, "malformed YAML: " + oneLine(e.msg));
-  } catch (const YAML::Exception& e) {
-    throw InputError(file.string(), "cannot read: " + oneLine(e.msg));
-  }
-  if (!root.IsMap()) r.fail(root, "capture.yaml must be a mapping of keys (format, camera, frames, ...)");
+  const Map m(parse(readFile(file.string()), {file.string(), file.parent_path()}));
+  readFormat(m);
+  m.allow({"format", "camera", "T_world_camera", "frames", "actions", "objects", "ground_truth"});
 
   Capture c;
   c.root = file.parent_path().string();
-  try {
-    readFormat(r, root);
-    r.checkKeys(root, {"format", "camera", "T_world_camera", "frames", "actions", "objects", "ground_truth"},
-                "capture.yaml");
-    readCamera(r, root, c);
-    readTransform(r, root, c);
-    readFrames(r, root, c);
-    readActions(r, root, c);
-    readObjects(r, root, c);
-    readGroundTruth(r, root, c);
-  } catch (const YAML::Exception& e) {  // a conversion the checks above did not foresee
-    throw InputError(file.string(), "unexpected content: " + oneLine(e.msg));
-  }
+  readCamera(m.require("camera"), c);
+  readTransform(m.get("T_world_camera"), c);
+  readFrames(m.require("frames"), c);
+  if (const auto actions = m.get("actions")) readActions(*actions, c);
+  if (const auto objects = m.get("objects")) readObjects(*objects, c);
+  if (const auto ground_truth = m.get("ground_truth")) readGroundTruth(*ground_truth, c);
   return c;
 }
 

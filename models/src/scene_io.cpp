@@ -1,19 +1,14 @@
-// Scene files (YAML, format "tactex-scene/1"): notebooks_docs/scene-format.md. yaml-cpp stays in
-// this file. Every problem becomes one InputError line "FILE:LINE: KEY.PATH: problem".
+// Scene files (YAML, format "tactex-scene/1"): notebooks_docs/scene-format.md. Checked with
+// yaml_check: every problem becomes one InputError line "FILE:LINE: KEY.PATH: problem".
+
+#include "yaml_check.hpp"
 
 #include <tactex/models/error.hpp>
 #include <tactex/models/mesh_io.hpp>
 #include <tactex/models/scene_io.hpp>
 
-#include <yaml-cpp/yaml.h>
-
-#include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <initializer_list>
-#include <iterator>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -25,224 +20,33 @@ namespace fs = std::filesystem;
 namespace tactex {
 namespace {
 
+using namespace yaml_check;
+
 constexpr const char* kFormat = "tactex-scene/1";
 constexpr double kPi = 3.14159265358979323846;
 const Vec3 kDefaultCameraPosition(0.0, -0.9, 0.9);  // m, world frame
 const Vec3 kDefaultLookAt(0.0, 0.0, 0.0);           // m, world frame
 
-// ---- Values: YAML nodes that know where they came from ----------------------------------------
-
-/// The text being read: its name for messages and the folder that mesh paths are relative to.
-struct Source {
-  std::string name;
-  fs::path base_dir;
-};
-
-/// A YAML node with its key path (e.g. "objects[2].shape.size") and its 1-based line.
-struct Value {
-  YAML::Node node;
-  std::string path;
-  int line = 1;
-  const Source* source = nullptr;
-
-  /// A map entry's value; it is reported at its key's line (a block value starts below its key).
-  Value child(const std::string& key, const YAML::Node& n, int key_line) const {
-    return {n, path.empty() ? key : path + "." + key, key_line, source};
-  }
-  Value item(size_t i) const {
-    const YAML::Node n = node[i];
-    return {n, path + "[" + std::to_string(i) + "]", lineOf(n, line), source};
-  }
-  static int lineOf(const YAML::Node& n, int fallback) {
-    const YAML::Mark mark = n.Mark();
-    return mark.is_null() ? fallback : mark.line + 1;
-  }
-};
-
-[[noreturn]] void fail(const Value& v, const std::string& problem) {
-  std::string message = v.source->name + ":" + std::to_string(v.line) + ": ";
-  if (!v.path.empty()) message += v.path + ": ";
-  throw InputError(message + problem);
-}
-
-std::string join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
-  return out;
-}
-
-// ---- Scalars ------------------------------------------------------------------------------------
-
-/// Plain (unquoted) scalars may be numbers or booleans; quoted ones are always strings.
-bool isPlain(const YAML::Node& n) { return n.IsScalar() && n.Tag() != "!"; }
-bool isBoolean(const YAML::Node& n) { return isPlain(n) && (n.Scalar() == "true" || n.Scalar() == "false"); }
-
-std::optional<double> parseNumber(const YAML::Node& n) {
-  double d = 0.0;
-  if (isPlain(n) && YAML::convert<double>::decode(n, d)) return d;
-  return std::nullopt;
-}
-
-/// "a string", "a list of 2", ... for "expected X, got Y".
-std::string describe(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "nothing";
-  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
-  if (n.IsMap()) return "a map";
-  if (isBoolean(n)) return "a boolean";
-  if (parseNumber(n)) return "a number (" + n.Scalar() + ")";
-  return "a string";
-}
-
-enum class Bound { kAny, kPositive, kNonNegative };
-
-void checkBound(const Value& v, double x, Bound bound) {
-  if (bound == Bound::kPositive && !(x > 0)) fail(v, "must be positive (got " + v.node.Scalar() + ")");
-  if (bound == Bound::kNonNegative && !(x >= 0)) fail(v, "must not be negative (got " + v.node.Scalar() + ")");
-}
-
-double number(const Value& v, Bound bound = Bound::kAny) {
-  const std::optional<double> x = parseNumber(v.node);
-  if (!x) fail(v, "expected a number, got " + describe(v.node));
-  if (!std::isfinite(*x)) fail(v, "must be finite (got " + v.node.Scalar() + ")");
-  checkBound(v, *x, bound);
-  return *x;
-}
-
-int integer(const Value& v, Bound bound = Bound::kAny) {
-  const std::string& s = v.node.IsScalar() ? v.node.Scalar() : std::string();
-  const size_t start = !s.empty() && (s[0] == '+' || s[0] == '-') ? 1 : 0;  // one optional sign
-  const bool well_formed = isPlain(v.node) && s.size() > start && s.size() < 10 &&
-                           s.find_first_not_of("0123456789", start) == std::string::npos;
-  if (!well_formed) fail(v, "expected an integer, got " + describe(v.node));
-  const int x = std::stoi(s);
-  checkBound(v, x, bound);
-  return x;
-}
-
-bool boolean(const Value& v) {
-  if (!isBoolean(v.node)) fail(v, "expected true or false, got " + describe(v.node));
-  return v.node.Scalar() == "true";
-}
-
-std::string text(const Value& v) {
-  const bool is_string = v.node.IsScalar() && !(isPlain(v.node) && (isBoolean(v.node) || parseNumber(v.node)));
-  if (!is_string) fail(v, "expected a string, got " + describe(v.node));
-  if (v.node.Scalar().empty()) fail(v, "must not be empty");
-  return v.node.Scalar();
-}
-
-/// One of a fixed set of names, e.g. a sensor model.
-template <typename E>
-E choice(const Value& v, const std::string& what, const std::vector<std::pair<std::string, E>>& options) {
-  const std::string name = text(v);
-  std::vector<std::string> names;
-  for (const auto& [option, value] : options) {
-    if (option == name) return value;
-    names.push_back(option);
-  }
-  fail(v, "unknown " + what + " '" + name + "' (allowed: " + join(names) + ")");
-}
-
-// ---- Lists --------------------------------------------------------------------------------------
-
-std::vector<Value> items(const Value& v, size_t n, const std::string& of_what) {
-  if (!v.node.IsSequence() || v.node.size() != n)
-    fail(v, "expected a list of " + std::to_string(n) + " " + of_what + ", got " + describe(v.node));
-  std::vector<Value> out;
-  for (size_t i = 0; i < n; ++i) out.push_back(v.item(i));
-  return out;
-}
+// ---- Scene-specific values ----------------------------------------------------------------------
 
 template <int N>
 Eigen::Matrix<double, N, 1> vector(const Value& v, Bound bound = Bound::kAny) {
-  Eigen::Matrix<double, N, 1> x;
-  const std::vector<Value> elements = items(v, N, "numbers");
-  for (int i = 0; i < N; ++i) x[i] = number(elements[static_cast<size_t>(i)], bound);
-  return x;
+  const std::vector<double> x = numbers(v, N, bound);
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(x.data());
+}
+template <int N>
+Eigen::Matrix<double, N, 1> vector(const std::optional<Value>& v, const Eigen::Matrix<double, N, 1>& fallback,
+                                   Bound bound = Bound::kAny) {
+  return v ? vector<N>(*v, bound) : fallback;
 }
 
 Rgb8 color(const Value& v) {
-  int rgb[3] = {0, 0, 0};
+  std::uint8_t rgb[3] = {0, 0, 0};
   const std::vector<Value> elements = items(v, 3, "integers 0..255 (r, g, b)");
-  for (size_t i = 0; i < 3; ++i) {
-    rgb[i] = integer(elements[i]);
-    if (rgb[i] < 0 || rgb[i] > 255) fail(elements[i], "must be in 0..255 (got " + elements[i].node.Scalar() + ")");
-  }
-  return {static_cast<std::uint8_t>(rgb[0]), static_cast<std::uint8_t>(rgb[1]), static_cast<std::uint8_t>(rgb[2])};
+  for (size_t i = 0; i < 3; ++i) rgb[i] = static_cast<std::uint8_t>(integer(elements[i], 0, 255));
+  return {rgb[0], rgb[1], rgb[2]};
 }
-
-// ---- Maps: the key reader -----------------------------------------------------------------------
-
-/// A YAML map read key by key. Rejects repeated keys, and keys outside the allowed set (given at
-/// construction, or later with allow() when they depend on a value such as the shape type).
-class Map {
- public:
-  explicit Map(const Value& v) : self_(v) {
-    if (!v.node.IsMap()) fail(v, "expected a map, got " + describe(v.node));
-    for (const auto& entry : v.node) {
-      const int key_line = Value::lineOf(entry.first, v.line);
-      if (!isPlain(entry.first) || entry.first.Scalar().empty())
-        fail({entry.first, v.path, key_line, v.source}, "keys must be plain names, got " + describe(entry.first));
-      const std::string name = entry.first.Scalar();
-      const Value value = v.child(name, entry.second, key_line);
-      if (get(name)) fail(value, "duplicate key");
-      entries_.push_back({name, key_line, value});
-    }
-  }
-  Map(const Value& v, std::initializer_list<const char*> allowed) : Map(v) { allow(allowed); }
-
-  void allow(std::initializer_list<const char*> allowed) const {
-    const std::vector<std::string> names(allowed.begin(), allowed.end());
-    for (const Entry& e : entries_)
-      if (std::find(names.begin(), names.end(), e.key) == names.end())
-        fail({e.value.node, e.value.path, e.key_line, e.value.source}, "unknown key (allowed: " + join(names) + ")");
-  }
-
-  std::optional<Value> get(const std::string& key) const {
-    for (const Entry& e : entries_)
-      if (e.key == key) return e.value;
-    return std::nullopt;
-  }
-  Value require(const std::string& key) const {
-    if (std::optional<Value> v = get(key)) return *v;
-    fail(self_, "missing required key '" + key + "'");
-  }
-  /// The key's value, or the map itself when the key is absent: where to point a message at.
-  Value where(const std::string& key) const { return get(key).value_or(self_); }
-
-  // Optional keys with their defaults.
-  double number(const std::string& key, double fallback, Bound bound = Bound::kAny) const {
-    const std::optional<Value> v = get(key);
-    return v ? tactex::number(*v, bound) : fallback;
-  }
-  int integer(const std::string& key, int fallback, Bound bound = Bound::kAny) const {
-    const std::optional<Value> v = get(key);
-    return v ? tactex::integer(*v, bound) : fallback;
-  }
-  bool boolean(const std::string& key, bool fallback) const {
-    const std::optional<Value> v = get(key);
-    return v ? tactex::boolean(*v) : fallback;
-  }
-  Rgb8 color(const std::string& key, Rgb8 fallback) const {
-    const std::optional<Value> v = get(key);
-    return v ? tactex::color(*v) : fallback;
-  }
-  template <int N>
-  Eigen::Matrix<double, N, 1> vector(const std::string& key, const Eigen::Matrix<double, N, 1>& fallback,
-                                     Bound bound = Bound::kAny) const {
-    const std::optional<Value> v = get(key);
-    return v ? tactex::vector<N>(*v, bound) : fallback;
-  }
-
- private:
-  struct Entry {
-    std::string key;
-    int key_line;
-    Value value;
-  };
-  Value self_;
-  std::vector<Entry> entries_;
-};
+Rgb8 color(const std::optional<Value>& v, Rgb8 fallback) { return v ? color(*v) : fallback; }
 
 /// Fails unless `lower` < `upper` (e.g. min_range < max_range), at whichever key the file gives.
 void checkOrder(const Map& m, const char* lower_key, double lower, const char* upper_key, double upper) {
@@ -258,10 +62,10 @@ void checkOrder(const Map& m, const char* lower_key, double lower, const char* u
 TableSpec readTable(const Value& v) {
   const Map m(v, {"size", "thickness", "friction", "color"});
   TableSpec table;
-  table.size = m.vector<2>("size", table.size, Bound::kPositive);             // m
+  table.size = vector<2>(m.get("size"), table.size, Bound::kPositive);             // m
   table.thickness = m.number("thickness", table.thickness, Bound::kPositive);  // m
   table.friction = m.number("friction", table.friction, Bound::kNonNegative);
-  table.color = m.color("color", table.color);
+  table.color = color(m.get("color"), table.color);
   return table;
 }
 
@@ -281,8 +85,8 @@ PinholeCamera readCamera(const std::optional<Value>& v) {
   K.cx = m.number("cx", K.cx);                                 // pixels
   K.cy = m.number("cy", K.cy);                                 // pixels
   if (const std::string problem = K.validate(); !problem.empty()) fail(*v, problem);
-  const Vec3 position = m.vector<3>("position", kDefaultCameraPosition);  // m, world frame
-  const Vec3 look_at = m.vector<3>("look_at", kDefaultLookAt);           // m, world frame
+  const Vec3 position = vector<3>(m.get("position"), kDefaultCameraPosition);  // m, world frame
+  const Vec3 look_at = vector<3>(m.get("look_at"), kDefaultLookAt);           // m, world frame
   try {
     camera.T_world_camera = lookAt(position, look_at);
   } catch (const std::invalid_argument& e) {
@@ -320,7 +124,7 @@ GripperSpec readGripper(const Value& v) {
 RobotSpec readRobot(const Value& v) {
   const Map m(v, {"base", "reach_min", "reach_max", "max_push_force", "gripper"});
   RobotSpec robot;
-  robot.base = m.vector<2>("base", robot.base);                                       // m, world xy
+  robot.base = vector<2>(m.get("base"), robot.base);                                       // m, world xy
   robot.reach_min = m.number("reach_min", robot.reach_min, Bound::kNonNegative);      // m
   robot.reach_max = m.number("reach_max", robot.reach_max, Bound::kPositive);         // m
   checkOrder(m, "reach_min", robot.reach_min, "reach_max", robot.reach_max);
@@ -334,7 +138,7 @@ RobotSpec readRobot(const Value& v) {
 /// A mesh path from the file, absolute (relative ones are relative to the scene file's folder).
 std::string meshPath(const Value& v) {
   fs::path path(text(v));
-  if (path.is_relative()) path = v.source->base_dir / path;
+  if (path.is_relative()) path = v.source->dir / path;
   path = path.lexically_normal();
   if (!fs::exists(path)) fail(v, "mesh file not found: " + path.string());
   return path.string();
@@ -448,7 +252,7 @@ SceneObject readObject(const Value& v, const std::vector<SceneObject>& earlier) 
   object.rest = readPose(m.require("pose"));
   object.mass = m.number("mass", object.mass, Bound::kPositive);  // kg
   object.friction = m.number("friction", object.friction, Bound::kNonNegative);
-  object.color = m.color("color", object.color);
+  object.color = color(m.get("color"), object.color);
   object.symmetric = m.boolean("symmetric", object.symmetric);
   object.is_static = m.boolean("static", object.is_static);
   object.T_world_object = fromPose2(object.rest, restingHeight(object.mesh, object.rest.yaw));
@@ -456,31 +260,21 @@ SceneObject readObject(const Value& v, const std::vector<SceneObject>& earlier) 
 }
 
 std::vector<SceneObject> readObjects(const Value& v) {
-  if (!v.node.IsSequence()) fail(v, "expected a list of objects, got " + describe(v.node));
-  if (v.node.size() > std::numeric_limits<std::uint16_t>::max()) fail(v, "too many objects");
+  const std::vector<Value> list = items(v, "objects");
+  if (list.size() > std::numeric_limits<std::uint16_t>::max()) fail(v, "too many objects");
   std::vector<SceneObject> objects;
-  for (size_t i = 0; i < v.node.size(); ++i) {
-    objects.push_back(readObject(v.item(i), objects));
-    objects.back().mask_value = static_cast<std::uint16_t>(i + 1);
+  for (const Value& item : list) {
+    objects.push_back(readObject(item, objects));
+    objects.back().mask_value = static_cast<std::uint16_t>(objects.size());
   }
   return objects;
-}
-
-YAML::Node parseYaml(const std::string& yaml_text, const std::string& name) {
-  try {
-    return YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    const std::string line = e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1);
-    throw InputError(name + line + ": malformed YAML: " + e.msg);
-  }
 }
 
 }  // namespace
 
 Scene parseScene(const std::string& yaml_text, const std::string& name, const std::string& base_dir) {
-  const Source source{name, fs::absolute(base_dir.empty() ? fs::current_path() : fs::path(base_dir))};
-  const YAML::Node document = parseYaml(yaml_text, name);
-  const Value root{document, "", Value::lineOf(document, 1), &source};
+  const fs::path dir = fs::absolute(base_dir.empty() ? fs::current_path() : fs::path(base_dir));
+  const Value root = parse(yaml_text, {name, dir});
   const Map m(root, {"format", "table", "camera", "sensor", "robot", "objects"});
 
   if (const auto format = m.get("format"); format && text(*format) != kFormat)
@@ -500,10 +294,7 @@ Scene parseScene(const std::string& yaml_text, const std::string& name, const st
 Scene loadScene(const std::string& path) {
   if (!fs::exists(path)) throw InputError(path, "file not found");
   if (!fs::is_regular_file(path)) throw InputError(path, "not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad() || !in.is_open()) throw InputError(path, "cannot read file");
-  return parseScene(text, path, fs::absolute(path).parent_path().string());
+  return parseScene(readFile(path), path, fs::absolute(path).parent_path().string());
 }
 
 }  // namespace tactex

@@ -605,24 +605,24 @@ TEST_F(CaptureBadInput, UnknownKeys) {
   yaml_ += "extra: 1\n";
   std::string what = readError();
   EXPECT_EQ(what.rfind(yamlPath() + ":14: ", 0), 0u) << what;
-  EXPECT_TRUE(contains(what, "'extra'")) << what;
+  EXPECT_TRUE(contains(what, "extra: unknown key")) << what;
 
   yaml_ = original;
   replaceOnce(yaml_, "cy: 1.0,", "cy: 1.0, skew: 0,");
   what = readError();
   EXPECT_EQ(what.rfind(yamlPath() + ":2: ", 0), 0u) << what;
-  EXPECT_TRUE(contains(what, "'skew'")) << what;
+  EXPECT_TRUE(contains(what, "camera.skew: unknown key")) << what;
 
   yaml_ = original;
   replaceOnce(yaml_, "time: 0.5}", "time: 0.5, exposure: 3}");
   what = readError();
   EXPECT_EQ(what.rfind(yamlPath() + ":6: ", 0), 0u) << what;
-  EXPECT_TRUE(contains(what, "'exposure'")) << what;
+  EXPECT_TRUE(contains(what, "frames[1].exposure: unknown key")) << what;
 
   yaml_ = original;
   replaceOnce(yaml_, "symmetric: false}", "symmetric: false, colour: red}");
   what = readError();
-  EXPECT_TRUE(contains(what, "'colour'")) << what;
+  EXPECT_TRUE(contains(what, "objects[0].colour: unknown key")) << what;
 }
 
 TEST_F(CaptureBadInput, MissingOrMistypedKeys) {
