@@ -11,6 +11,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 
 namespace {
@@ -89,8 +90,12 @@ void BM_PacketRaysOnly(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(triangleCount(*scene));
 }
 
-BENCHMARK(BM_FullFrame)->ArgName("ycb")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PacketRaysOnly)->ArgName("ycb")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+// This kind of shared machine varies by up to 2x from run to run; with --benchmark_repetitions the
+// minimum is the figure that tracks the code, the median the one a user sees.
+double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
+BENCHMARK(BM_FullFrame)->ArgName("ycb")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_PacketRaysOnly)->ArgName("ycb")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minimum);
 
 }  // namespace
 

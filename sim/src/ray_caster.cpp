@@ -3,6 +3,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -148,32 +149,39 @@ void RayCaster::trace(const PinholeCamera& camera, double projector_offset, RayH
   alignas(64) RTCRay16 shadow;
   alignas(64) int valid[16];
   alignas(64) int shadow_valid[16];
-  int lane_u[16], lane_v[16];
+  // Fields that stay the same for every packet (Embree writes only tfar and the hit).
+  for (int k = 0; k < 16; ++k) {
+    packet.ray.org_x[k] = origin.x();
+    packet.ray.org_y[k] = origin.y();
+    packet.ray.org_z[k] = origin.z();
+    packet.ray.tnear[k] = 0.0f;
+    packet.ray.time[k] = 0.0f;
+    packet.ray.mask[k] = kAllRays;
+    packet.ray.id[k] = static_cast<unsigned>(k);
+    packet.ray.flags[k] = 0;
+    shadow.tnear[k] = 0.0f;
+    shadow.time[k] = 0.0f;
+    shadow.mask[k] = kAllRays;
+    shadow.id[k] = static_cast<unsigned>(k);
+    shadow.flags[k] = 0;
+  }
+  // The camera-frame direction of pixel (u, v) is (a_u, b_v, 1) with a_u = (u - cx) / fx and
+  // b_v = (v - cy) / fy; with unit z, the hit distance tfar is the z-depth itself.
+  std::vector<float> a(static_cast<size_t>(W)), b(static_cast<size_t>(H));
+  for (int u = 0; u < W; ++u) a[u] = static_cast<float>((u - K.cx) / K.fx);
+  for (int v = 0; v < H; ++v) b[v] = static_cast<float>((v - K.cy) / K.fy);
+  const Eigen::Vector3f Rx = R.col(0), Ry = R.col(1), Rz = R.col(2);
 
   for (int v0 = 0; v0 < H; v0 += kTile) {
     for (int u0 = 0; u0 < W; u0 += kTile) {
-      // Primary rays. The camera-frame direction ((u - cx)/fx, (v - cy)/fy, 1) has unit z, so the
-      // hit distance tfar is the z-depth itself.
       for (int k = 0; k < 16; ++k) {
-        const int u = u0 + k % kTile, v = v0 + k / kTile;
-        lane_u[k] = u;
-        lane_v[k] = v;
-        valid[k] = (u < W && v < H) ? -1 : 0;
-        const Eigen::Vector3f d_camera((static_cast<float>(u) - static_cast<float>(K.cx)) / static_cast<float>(K.fx),
-                                       (static_cast<float>(v) - static_cast<float>(K.cy)) / static_cast<float>(K.fy), 1.0f);
-        const Eigen::Vector3f d = R * d_camera;
-        packet.ray.org_x[k] = origin.x();
-        packet.ray.org_y[k] = origin.y();
-        packet.ray.org_z[k] = origin.z();
+        const int u = std::min(u0 + k % kTile, W - 1), v = std::min(v0 + k / kTile, H - 1);
+        valid[k] = (u0 + k % kTile < W && v0 + k / kTile < H) ? -1 : 0;
+        const Eigen::Vector3f d = a[u] * Rx + b[v] * Ry + Rz;  // world frame
         packet.ray.dir_x[k] = d.x();
         packet.ray.dir_y[k] = d.y();
         packet.ray.dir_z[k] = d.z();
-        packet.ray.tnear[k] = 0.0f;
         packet.ray.tfar[k] = inf;
-        packet.ray.time[k] = 0.0f;
-        packet.ray.mask[k] = kAllRays;
-        packet.ray.id[k] = static_cast<unsigned>(k);
-        packet.ray.flags[k] = 0;
         packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
         packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
       }
@@ -182,9 +190,10 @@ void RayCaster::trace(const PinholeCamera& camera, double projector_offset, RayH
       for (int k = 0; k < 16; ++k) {
         shadow_valid[k] = 0;
         if (!valid[k]) continue;
-        const size_t i = hits.z.index(lane_u[k], lane_v[k]);
+        const int u = u0 + k % kTile, v = v0 + k / kTile;
+        const size_t i = hits.z.index(u, v);
         const unsigned inst = packet.hit.instID[0][k];
-        if (packet.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID || inst == RTC_INVALID_GEOMETRY_ID) {
+        if (inst == RTC_INVALID_GEOMETRY_ID) {
           hits.z.data[i] = 0.0f;
           hits.surface.data[i] = 0;
           hits.normal.data[i].setZero();
@@ -195,7 +204,7 @@ void RayCaster::trace(const PinholeCamera& camera, double projector_offset, RayH
         const float t = packet.ray.tfar[k];
         const Eigen::Vector3f d(packet.ray.dir_x[k], packet.ray.dir_y[k], packet.ray.dir_z[k]);
         Eigen::Vector3f n = impl_->R_world_mesh[inst] * impl_->meshes[inst].face_normals[packet.hit.primID[k]];
-        float c = n.dot(d) / d.norm();
+        float c = n.dot(d) / std::sqrt(a[u] * a[u] + b[v] * b[v] + 1.0f);  // |d| = |d_camera|
         if (c > 0.0f) {  // back face: seen from inside an open shape (the mug's inner wall)
           n = -n;
           c = -c;
@@ -215,21 +224,15 @@ void RayCaster::trace(const PinholeCamera& camera, double projector_offset, RayH
           shadow.dir_x[k] = to_projector.x();
           shadow.dir_y[k] = to_projector.y();
           shadow.dir_z[k] = to_projector.z();
-          shadow.tnear[k] = 0.0f;
           shadow.tfar[k] = 1.0f;
-          shadow.time[k] = 0.0f;
-          shadow.mask[k] = kAllRays;
-          shadow.id[k] = static_cast<unsigned>(k);
-          shadow.flags[k] = 0;
           shadow_valid[k] = -1;
         }
       }
       if (!shadows) continue;
       rtcOccluded16(shadow_valid, impl_->top, &context, &shadow);
       for (int k = 0; k < 16; ++k) {
-        if (!shadow_valid[k]) continue;
         // Occluded rays come back with tfar = -inf.
-        if (shadow.tfar[k] < 0.0f) hits.shadowed(lane_u[k], lane_v[k]) = 1;
+        if (shadow_valid[k] && shadow.tfar[k] < 0.0f) hits.shadowed(u0 + k % kTile, v0 + k / kTile) = 1;
       }
     }
   }
