@@ -85,7 +85,7 @@ void BM_PacketRaysOnly(benchmark::State& state) {
   for (auto _ : state) {
     caster.setObjectPoses(jitter.next());
     caster.trace(scene->camera, scene->sensor.baseline, hits);
-    benchmark::DoNotOptimize(hits.z.data.data());
+    benchmark::DoNotOptimize(hits.data.data());
   }
   state.counters["triangles"] = static_cast<double>(triangleCount(*scene));
 }

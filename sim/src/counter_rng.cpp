@@ -32,6 +32,7 @@ double inverseNormalCdf(double p) {
 namespace {
 constexpr int kTableBits = 16;
 using NormalTable = std::array<float, size_t{1} << kTableBits>;
+static_assert(kTableBits == 16, "toStandardNormal indexes with the top 16 bits of a hash");
 
 const NormalTable& normalTable() {
   static const std::unique_ptr<NormalTable> table = [] {
@@ -44,6 +45,6 @@ const NormalTable& normalTable() {
 }
 }  // namespace
 
-float toStandardNormal(std::uint64_t h) { return normalTable()[h >> (64 - kTableBits)]; }
+const float* normalQuantileTable() { return normalTable().data(); }
 
 }  // namespace tactex::sim

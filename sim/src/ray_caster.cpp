@@ -129,13 +129,7 @@ void RayCaster::setObjectPoses(const std::vector<Isometry3>& T_world_objects) {
 void RayCaster::trace(const PinholeCamera& camera, double projector_offset, RayHits& hits) const {
   const Intrinsics& K = camera.K;
   const int W = K.width, H = K.height;
-  if (!hits.z.sameSize(W, H)) {
-    hits.z = Image<float>(W, H);
-    hits.surface = Image<std::uint16_t>(W, H);
-    hits.normal = Image<Eigen::Vector3f>(W, H, Eigen::Vector3f::Zero());
-    hits.shadowed = Image<std::uint8_t>(W, H);
-    hits.cos_incidence = Image<float>(W, H);
-  }
+  if (!hits.sameSize(W, H)) hits = RayHits(W, H);
   const Eigen::Matrix3f R = camera.T_world_camera.linear().cast<float>();
   const Eigen::Vector3f origin = camera.T_world_camera.translation().cast<float>();
   const Eigen::Vector3f projector =
@@ -191,14 +185,10 @@ void RayCaster::trace(const PinholeCamera& camera, double projector_offset, RayH
         shadow_valid[k] = 0;
         if (!valid[k]) continue;
         const int u = u0 + k % kTile, v = v0 + k / kTile;
-        const size_t i = hits.z.index(u, v);
+        RayHit& hit = hits(u, v);
         const unsigned inst = packet.hit.instID[0][k];
         if (inst == RTC_INVALID_GEOMETRY_ID) {
-          hits.z.data[i] = 0.0f;
-          hits.surface.data[i] = 0;
-          hits.normal.data[i].setZero();
-          hits.shadowed.data[i] = 0;
-          hits.cos_incidence.data[i] = 0.0f;
+          hit = RayHit{};
           continue;
         }
         const float t = packet.ray.tfar[k];
@@ -209,11 +199,11 @@ void RayCaster::trace(const PinholeCamera& camera, double projector_offset, RayH
           n = -n;
           c = -c;
         }
-        hits.z.data[i] = t;
-        hits.surface.data[i] = static_cast<std::uint16_t>(inst + 1);
-        hits.normal.data[i] = n;
-        hits.cos_incidence.data[i] = -c;
-        hits.shadowed.data[i] = 0;
+        hit.normal = n;
+        hit.z = t;
+        hit.cos_incidence = -c;
+        hit.surface = static_cast<std::uint16_t>(inst + 1);
+        hit.shadowed = 0;
         if (shadows) {
           // Towards the projector from just above the surface; unnormalised direction, tfar = 1.
           const Eigen::Vector3f p = origin + t * d + (1e-4f * (1.0f + t)) * n;
@@ -232,7 +222,7 @@ void RayCaster::trace(const PinholeCamera& camera, double projector_offset, RayH
       rtcOccluded16(shadow_valid, impl_->top, &context, &shadow);
       for (int k = 0; k < 16; ++k) {
         // Occluded rays come back with tfar = -inf.
-        if (shadow_valid[k] && shadow.tfar[k] < 0.0f) hits.shadowed(u0 + k % kTile, v0 + k / kTile) = 1;
+        if (shadow_valid[k] && shadow.tfar[k] < 0.0f) hits(u0 + k % kTile, v0 + k / kTile).shadowed = 1;
       }
     }
   }

@@ -89,27 +89,32 @@ void RgbdSensor::render(std::uint64_t frame_index, double time, RgbdFrame& frame
   if (!frame.status.sameSize(W, H)) frame.status = Image<DepthStatus>(W, H);
   if (!frame.color.sameSize(W, H)) frame.color = Image<Rgb8>(W, H);
   if (!frame.instance.sameSize(W, H)) frame.instance = Image<std::uint16_t>(W, H);
-  if (settings_.ground_truth_depth) frame.depth_ground_truth = hits_.z;
-  else frame.depth_ground_truth = Image<float>();
+  if (settings_.ground_truth_depth) {
+    frame.depth_ground_truth = Image<float>(W, H);
+    for (size_t i = 0; i < hits_.size(); ++i) frame.depth_ground_truth.data[i] = hits_.data[i].z;
+  } else {
+    frame.depth_ground_truth = Image<float>();
+  }
 
   const Eigen::Vector3f light = settings_.light_direction.normalized().cast<float>();
   const float ambient = static_cast<float>(settings_.ambient);
-  const float* z_hit = hits_.z.data.data();
-  const std::uint16_t* surface = hits_.surface.data.data();
+  const RayHit* hit = hits_.data.data();
+  const float* quantiles = normalQuantileTable();
 
   // What the sensor could measure at pixel i, noise-free: shadows, dropouts, range limits.
-  auto measurable = [&](size_t i) {
-    if (surface[i] == 0) return DepthStatus::kNoMeasurement;
-    if (hits_.shadowed.data[i]) return DepthStatus::kShadow;
-    if (noisy && hits_.cos_incidence.data[i] < cos_grazing) return DepthStatus::kGrazing;
-    if (z_hit[i] < min_range || z_hit[i] > max_range) return DepthStatus::kOutOfRange;
+  auto measurable = [&](const RayHit& h) {
+    if (h.surface == 0) return DepthStatus::kNoMeasurement;
+    if (h.shadowed) return DepthStatus::kShadow;
+    if (noisy && h.cos_incidence < cos_grazing) return DepthStatus::kGrazing;
+    if (h.z < min_range || h.z > max_range) return DepthStatus::kOutOfRange;
     return DepthStatus::kValid;
   };
 
   for (int v = 0; v < H; ++v) {
     for (int u = 0; u < W; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
-      const std::uint16_t s = surface[i];
+      const RayHit& h = hit[i];
+      const std::uint16_t s = h.surface;
 
       // Colour (Lambertian with an ambient term; shade <= 1) and the ground-truth instance mask.
       frame.instance.data[i] = surface_masks_[s];
@@ -120,13 +125,13 @@ void RgbdSensor::render(std::uint64_t frame_index, double time, RgbdFrame& frame
         frame.depth.data[i] = 0.0f;
         continue;
       }
-      const float shade = ambient + (1.0f - ambient) * std::max(0.0f, hits_.normal.data[i].dot(light));
+      const float shade = ambient + (1.0f - ambient) * std::max(0.0f, h.normal.dot(light));
       frame.color.data[i] = Rgb8{static_cast<std::uint8_t>(base.r * shade + 0.5f),
                                  static_cast<std::uint8_t>(base.g * shade + 0.5f),
                                  static_cast<std::uint8_t>(base.b * shade + 0.5f)};
 
-      DepthStatus status = measurable(i);
-      float z = z_hit[i];
+      DepthStatus status = measurable(h);
+      float z = h.z;
 
       // Edge flicker (thesis Sec. 3.3, Fig. 5.13): a pixel on a depth discontinuity shows, frame by
       // frame at random, what its neighbour across the jump measures, or its own depth.
@@ -136,7 +141,7 @@ void RgbdSensor::render(std::uint64_t frame_index, double time, RgbdFrame& frame
         float largest = threshold;
         auto consider = [&](size_t j) {
           // A neighbour that hit nothing counts as infinitely far: the pixel may drop out.
-          const float jump = surface[j] == 0 ? std::numeric_limits<float>::infinity() : std::abs(z_hit[j] - z);
+          const float jump = hit[j].surface == 0 ? std::numeric_limits<float>::infinity() : std::abs(hit[j].z - z);
           if (jump > largest) {
             largest = jump;
             other = j;
@@ -147,8 +152,8 @@ void RgbdSensor::render(std::uint64_t frame_index, double time, RgbdFrame& frame
         if (v + 1 < H) consider(i + W);
         if (v > 0) consider(i - W);
         if (other != i && toUniform(pixelHash(flicker_key, i)) < flicker_p) {
-          status = measurable(other);
-          z = z_hit[other];
+          status = measurable(hit[other]);
+          z = hit[other].z;
         }
       }
 
@@ -156,8 +161,8 @@ void RgbdSensor::render(std::uint64_t frame_index, double time, RgbdFrame& frame
       // the disparity d = f b / z to `disparity_step` pixels.
       if (status == DepthStatus::kValid && noisy) {
         const size_t bin = std::min(static_cast<size_t>(z * (1.0 / kNoiseTableStep)), static_sigma_.size() - 1);
-        const float z_noisy = z + static_sigma_[bin] * toStandardNormal(pixelHash(static_key, i)) +
-                              temporal_sigma_[bin] * toStandardNormal(pixelHash(temporal_key, i));
+        const float z_noisy = z + static_sigma_[bin] * toStandardNormal(pixelHash(static_key, i), quantiles) +
+                              temporal_sigma_[bin] * toStandardNormal(pixelHash(temporal_key, i), quantiles);
         // Round to the nearest step (the value is positive, so truncating x + 0.5 rounds).
         const float steps = static_cast<float>(static_cast<std::int64_t>(fb / z_noisy * inv_step + 0.5f));
         z = steps > 0.0f ? fb / (steps * step) : 0.0f;

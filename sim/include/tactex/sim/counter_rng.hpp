@@ -31,9 +31,14 @@ inline std::uint64_t counterHash(std::uint64_t seed, Stream stream, std::uint64_
 /// Uniform in [0, 1) with 53 random bits.
 inline double toUniform(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
 
-/// Standard normal draw from a hash: inverse CDF looked up in a 2^16-entry table of the quantiles
-/// at (i + 0.5) / 2^16, so |value| <= 4.17. Fast enough for 2 draws per pixel at 30 Hz.
-float toStandardNormal(std::uint64_t h);
+/// The 2^16 standard normal quantiles at (i + 0.5) / 2^16, built once.
+const float* normalQuantileTable();
+
+/// Standard normal draw from a hash: inverse CDF looked up in normalQuantileTable() by the hash's top
+/// 16 bits, so |value| <= 4.17. Fast enough for 2 draws per pixel at 30 Hz.
+inline float toStandardNormal(std::uint64_t h, const float* table = normalQuantileTable()) {
+  return table[h >> 48];
+}
 
 /// Inverse of the standard normal CDF, p in (0, 1) (Acklam's rational approximation, relative
 /// error < 1.2e-9).

@@ -14,14 +14,16 @@
 
 namespace tactex::sim {
 
-/// What every pixel's ray hit. `surface`: 0 = nothing, 1 = table, 2 + i = scene.objects[i].
-struct RayHits {
-  Image<float> z;                     // m, z-depth of the hit; 0 where nothing was hit
-  Image<std::uint16_t> surface;
-  Image<Eigen::Vector3f> normal;      // world frame, unit, facing the camera; zero where nothing hit
-  Image<std::uint8_t> shadowed;       // 1 where the projector cannot see the hit point
-  Image<float> cos_incidence;         // cosine of the angle between the ray and the surface normal
+/// What one pixel's ray hit; one struct per pixel keeps the tracer's writes to one stream.
+struct RayHit {
+  Eigen::Vector3f normal{0, 0, 0};  // world frame, unit, facing the camera; zero where nothing hit
+  float z = 0.0f;                   // m, z-depth of the hit; 0 where nothing was hit
+  float cos_incidence = 0.0f;       // cosine of the angle between the ray and the surface normal
+  std::uint16_t surface = 0;        // 0 = nothing, 1 = table, 2 + i = scene.objects[i]
+  std::uint8_t shadowed = 0;        // 1 where the projector cannot see the hit point
 };
+
+using RayHits = Image<RayHit>;
 
 struct RayCasterSettings {
   int build_threads = 1;  // Embree device threads (BVH builds); tracing itself runs on the caller's thread
