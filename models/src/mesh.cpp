@@ -73,6 +73,37 @@ Eigen::Vector3d centroid(const TriangleMesh& mesh) {
   return 0.5 * (box.min + box.max);
 }
 
+MassProperties massProperties(const TriangleMesh& mesh, double mass) {
+  MassProperties p;
+  p.mass = mass;
+  // Second moments of the solid: integrate x x^T over signed tetrahedra (origin, a, b, c). For a
+  // tetrahedron with volume V and vertices 0, a, b, c: int x x^T = V / 20 (sum_i v_i v_i^T + s s^T),
+  // s = a + b + c.
+  double volume = 0.0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  forEachTriangle(mesh, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    const double v = a.dot(b.cross(c)) / 6.0;
+    const Eigen::Vector3d s = a + b + c;
+    volume += v;
+    first += v * s / 4.0;
+    second += v / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  });
+  const Aabb box = bounds(mesh);
+  if (volume > 1e-3 * std::max(box.extent().prod(), 1e-30)) {
+    p.center = first / volume;
+    const Eigen::Matrix3d covariance = mass / volume * second - mass * p.center * p.center.transpose();
+    p.inertia = covariance.trace() * Eigen::Matrix3d::Identity() - covariance;  // I = tr(C) 1 - C
+  } else {
+    const Eigen::Vector3d e = box.extent();
+    p.center = 0.5 * (box.min + box.max);
+    p.inertia = (mass / 12.0 * Eigen::Vector3d(e.y() * e.y() + e.z() * e.z(), e.x() * e.x() + e.z() * e.z(),
+                                                e.x() * e.x() + e.y() * e.y()))
+                    .asDiagonal();
+  }
+  return p;
+}
+
 bool isClosedManifold(const TriangleMesh& mesh) {
   std::map<std::pair<int, int>, int> directed;
   for (const auto& t : mesh.triangles)

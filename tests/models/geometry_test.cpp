@@ -184,3 +184,24 @@ TEST(PoseError, SymmetricObjectsIgnoreRotationAboutTheirAxis) {
 
 }  // namespace
 }  // namespace tactex
+
+namespace tactex {
+namespace {
+
+TEST(Mesh, MassPropertiesOfABoxAndAnOffsetCylinder) {
+  const double m = 0.35;
+  const MassProperties box = massProperties(makeBox({0.21, 0.15, 0.04}), m);
+  EXPECT_LT(box.center.norm(), 1e-9);
+  EXPECT_NEAR(box.inertia(0, 0), m / 12 * (0.15 * 0.15 + 0.04 * 0.04), 1e-9);
+  EXPECT_NEAR(box.inertia(2, 2), m / 12 * (0.21 * 0.21 + 0.15 * 0.15), 1e-9);
+  EXPECT_NEAR(box.inertia(0, 1), 0.0, 1e-12);
+  // A cylinder whose mesh origin is off its centre: inertia is about the centre of mass.
+  const TriangleMesh cyl = transformed(makeCylinder(0.033, 0.12, 128), fromPose2({0.5, 0.0, 0.0}, 0.2));
+  const MassProperties c = massProperties(cyl, m);
+  EXPECT_TRUE(c.center.isApprox(Eigen::Vector3d(0.5, 0.0, 0.2), 1e-6));
+  EXPECT_NEAR(c.inertia(2, 2), m * 0.033 * 0.033 / 2, 1e-3 * m * 0.033 * 0.033);
+  EXPECT_NEAR(c.inertia(0, 0), m * (3 * 0.033 * 0.033 + 0.12 * 0.12) / 12, 1e-3 * m * 0.0015);
+}
+
+}  // namespace
+}  // namespace tactex

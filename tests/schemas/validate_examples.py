@@ -7,7 +7,9 @@ Usage: /usr/bin/python3 tests/schemas/validate_examples.py <source_dir> <path-to
    schemas/tactex-scene-1.schema.json (and there is at least one such file);
 2. every tests/fixtures/scenes/schema_bad/*.yaml is rejected by that schema;
 3. `tactex render` writes a capture whose capture.yaml is valid against
-   schemas/tactex-capture-1.schema.json, and hand-made bad capture documents are rejected.
+   schemas/tactex-capture-1.schema.json, and hand-made bad capture documents are rejected;
+4. every tests/fixtures/actions/good/*.yaml is valid against schemas/tactex-actions-1.schema.json
+   (and there is at least one), every tests/fixtures/actions/schema_bad/*.yaml is rejected.
 
 Prints one line per check and a final line "schemas: N passed, M failed"; exits non-zero on any
 failure. Needs Debian's python3-jsonschema and python3-yaml (hence /usr/bin/python3).
@@ -111,6 +113,21 @@ def check_scenes(source, results):
     bad = sorted(glob.glob(os.path.join(source, "tests", "fixtures", "scenes", "schema_bad", "*.yaml")))
     if not good:
         results.fail("scene examples", "no configs/scenes/*.yaml or tests/fixtures/scenes/good/*.yaml found")
+    if validator is None:
+        return
+    for path in good:
+        check_valid(validator, path, results)
+    for path in bad:
+        check_rejected(validator, path, results)
+
+
+def check_actions(source, results):
+    validator = load_schema(os.path.join(source, "schemas", "tactex-actions-1.schema.json"), results)
+    folder = os.path.join(source, "tests", "fixtures", "actions")
+    good = sorted(glob.glob(os.path.join(folder, "good", "*.yaml")))
+    bad = sorted(glob.glob(os.path.join(folder, "schema_bad", "*.yaml")))
+    if not good:
+        results.fail("actions examples", "no tests/fixtures/actions/good/*.yaml found")
     if validator is None:
         return
     for path in good:
@@ -231,6 +248,7 @@ def main(argv):
     results = Results()
     check_scenes(source, results)
     check_captures(source, tactex, results)
+    check_actions(source, results)
     print(f"schemas: {results.passed} passed, {results.failed} failed")
     return 0 if results.failed == 0 else 1
 

@@ -32,6 +32,16 @@ double surfaceArea(const TriangleMesh& mesh);
 /// Centroid of the enclosed volume for a closed mesh; the area-weighted surface centroid when the
 /// mesh encloses (almost) no volume.
 Eigen::Vector3d centroid(const TriangleMesh& mesh);
+/// Rigid-body mass properties of a solid of uniform density with this closed surface.
+struct MassProperties {
+  double mass = 0.0;                                  // kg
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();   // m, mesh frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // kg m^2, about `center`, mesh-frame axes
+};
+/// Exact for a closed, outward-oriented mesh (volume integrals over signed tetrahedra, Tonon 2004);
+/// for a mesh enclosing no volume (open scans), the solid box of its bounding box.
+MassProperties massProperties(const TriangleMesh& mesh, double mass);
+
 /// True when every edge is shared by exactly two triangles with opposite orientation.
 bool isClosedManifold(const TriangleMesh& mesh);
 

@@ -1,0 +1,129 @@
+#include "mjcf_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace tactex::sim::mjcf {
+
+namespace {
+
+std::string vec(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << std::setprecision(9) << v.x() << ' ' << v.y() << ' ' << v.z();
+  return s.str();
+}
+
+/// MJCF quaternions are (w, x, y, z).
+std::string quat(const Mat3& R) {
+  const Eigen::Quaterniond q(R);
+  std::ostringstream s;
+  s << std::setprecision(12) << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
+  return s.str();
+}
+
+std::string vertices(const TriangleMesh& mesh) {
+  std::ostringstream s;
+  s << std::setprecision(8);
+  for (const auto& v : mesh.vertices) s << v.x() << ' ' << v.y() << ' ' << v.z() << ' ';
+  return s.str();
+}
+
+/// The collision pieces of an object: its convex pieces, or its whole mesh (MuJoCo takes the hull).
+std::vector<const TriangleMesh*> pieces(const SceneObject& object) {
+  std::vector<const TriangleMesh*> out;
+  for (const TriangleMesh& p : object.convex_pieces) out.push_back(&p);
+  if (out.empty()) out.push_back(&object.mesh);
+  return out;
+}
+
+double tallest(const Scene& scene) {
+  double top = 0.0;
+  for (const SceneObject& o : scene.objects) top = std::max(top, bounds(transformed(o.mesh, o.T_world_object)).max.z());
+  return top;
+}
+
+}  // namespace
+
+double parkHeight(const Scene& scene, const PhysicsSettings& settings) {
+  return tallest(scene) + settings.clearance + scene.robot.gripper.finger_length;
+}
+
+std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings) {
+  const GripperSpec& g = scene.robot.gripper;
+  std::ostringstream x;
+  x << std::setprecision(9);
+  x << "<mujoco model=\"tactex\">\n"
+    // Elliptic friction cones with impratio > 1 keep resting and slowly pushed objects from creeping
+    // (MuJoCo documentation, "Computation: friction cones"); multi-point convex collision gives a
+    // mesh resting on the table slab several contacts instead of one it could pivot and sink on.
+    << "  <option timestep=\"" << settings.timestep << "\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 -9.81\">"
+    << "<flag multiccd=\"enable\"/></option>\n"
+    << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
+    << "  <size njmax=\"2000\" nconmax=\"1000\"/>\n"
+    << "  <default><geom condim=\"3\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\"/></default>\n"
+    << "  <asset>\n";
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const auto ps = pieces(scene.objects[i]);
+    for (size_t k = 0; k < ps.size(); ++k)
+      x << "    <mesh name=\"" << objectGeomPrefix(i) << k << "\" vertex=\"" << vertices(*ps[k]) << "\"/>\n";
+  }
+  x << "  </asset>\n  <worldbody>\n";
+  const TableSpec& t = scene.table;
+  x << "    <geom name=\"table\" type=\"box\" size=\"" << t.size.x() / 2 << ' ' << t.size.y() / 2 << ' ' << t.thickness / 2
+    << "\" pos=\"0 0 " << -t.thickness / 2 << "\" friction=\"" << t.friction << " 0.005 0.0001\"/>\n"
+    // A floor well below the table catches whatever falls off it.
+    << "    <geom name=\"floor\" type=\"plane\" size=\"5 5 0.1\" pos=\"0 0 -0.75\"/>\n";
+
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& o = scene.objects[i];
+    const auto ps = pieces(o);
+    const std::string friction = std::to_string(o.friction) + " 0.005 0.0001";
+    if (o.is_static) {  // fixed to the table: geoms of the world body
+      for (size_t k = 0; k < ps.size(); ++k)
+        x << "    <geom name=\"" << objectGeomPrefix(i) << k << "\" type=\"mesh\" mesh=\"" << objectGeomPrefix(i) << k
+          << "\" pos=\"" << vec(o.T_world_object.translation()) << "\" quat=\"" << quat(o.T_world_object.linear())
+          << "\" friction=\"" << friction << "\"/>\n";
+      continue;
+    }
+    const MassProperties mp = massProperties(o.mesh, o.mass);
+    const Mat3& I = mp.inertia;
+    x << "    <body name=\"" << objectBody(i) << "\" pos=\"" << vec(o.T_world_object.translation()) << "\" quat=\""
+      << quat(o.T_world_object.linear()) << "\">\n"
+      << "      <freejoint/>\n"
+      << "      <inertial pos=\"" << vec(mp.center) << "\" mass=\"" << o.mass << "\" fullinertia=\"" << I(0, 0) << ' '
+      << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' ' << I(0, 2) << ' ' << I(1, 2) << "\"/>\n";
+    for (size_t k = 0; k < ps.size(); ++k)
+      x << "      <geom name=\"" << objectGeomPrefix(i) << k << "\" type=\"mesh\" mesh=\"" << objectGeomPrefix(i) << k
+        << "\" friction=\"" << friction << "\"/>\n";
+    x << "    </body>\n";
+  }
+
+  // The gripper: two vertical cylinder fingers side by side across the push direction (local y), on a
+  // body that slides in x, y, z and turns about z, driven by force-limited position actuators.
+  const double offset = g.finger_gap / 2 + g.finger_radius;
+  const double m = settings.gripper_mass;
+  x << "    <body name=\"" << kGripperBody << "\" pos=\"0 0 0\">\n"
+    << "      <joint name=\"" << kGripperJoints[0] << "\" type=\"slide\" axis=\"1 0 0\" damping=\"" << 2 * std::sqrt(settings.position_gain * m) << "\"/>\n"
+    << "      <joint name=\"" << kGripperJoints[1] << "\" type=\"slide\" axis=\"0 1 0\" damping=\"" << 2 * std::sqrt(settings.position_gain * m) << "\"/>\n"
+    << "      <joint name=\"" << kGripperJoints[2] << "\" type=\"slide\" axis=\"0 0 1\" damping=\"" << 2 * std::sqrt(settings.position_gain * m) << "\"/>\n"
+    << "      <joint name=\"" << kGripperJoints[3] << "\" type=\"hinge\" axis=\"0 0 1\" damping=\"" << 2 * std::sqrt(settings.yaw_gain * 0.01) << "\"/>\n"
+    << "      <inertial pos=\"0 0 0\" mass=\"" << m << "\" diaginertia=\"0.01 0.01 0.01\"/>\n";
+  for (int side = 0; side < 2; ++side)
+    x << "      <geom name=\"" << kFingers[side] << "\" type=\"cylinder\" size=\"" << g.finger_radius << ' ' << g.finger_length / 2
+      << "\" pos=\"0 " << (side == 0 ? offset : -offset) << " 0\" friction=\"0.05 0.005 0.0001\"/>\n";
+  x << "    </body>\n  </worldbody>\n  <actuator>\n";
+  const double F = scene.robot.max_push_force;
+  for (int j = 0; j < 4; ++j) {
+    const double kp = j == 3 ? settings.yaw_gain : settings.position_gain;
+    // Lifting is not pushing: z may use 5x the push force limit (and carries the gripper's weight).
+    const double limit = j == 3 ? settings.max_yaw_torque : j == 2 ? 5 * F + m * 9.81 : F;
+    x << "    <position name=\"act_" << kGripperJoints[j] << "\" joint=\"" << kGripperJoints[j] << "\" kp=\"" << kp
+      << "\" forcelimited=\"true\" forcerange=\"" << -limit << ' ' << limit << "\"/>\n";
+  }
+  x << "  </actuator>\n</mujoco>\n";
+  return x.str();
+}
+
+}  // namespace tactex::sim::mjcf

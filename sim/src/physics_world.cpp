@@ -1,0 +1,305 @@
+#include "mjcf_builder.hpp"
+
+#include <tactex/models/error.hpp>
+#include <tactex/sim/physics.hpp>
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+namespace tactex::sim {
+
+std::string PhysicsSettings::validate() const {
+  if (!(timestep > 0.0 && timestep <= 0.01)) return "timestep must be in (0, 0.01] s";
+  if (!(push_speed > 0.0 && transit_speed > 0.0)) return "speeds must be positive";
+  if (!(position_gain > 0.0 && yaw_gain > 0.0 && max_yaw_torque > 0.0)) return "gains must be positive";
+  if (!(gripper_mass > 0.0)) return "gripper_mass must be positive";
+  if (!(blocked_time > 0.0 && settle_speed > 0.0 && max_settle_time > 0.0)) return "times must be positive";
+  if (!(clearance >= 0.0 && path_sample > 0.0 && approach_setback >= 0.0))
+    return "clearance and approach_setback must be >= 0, path_sample > 0";
+  return "";
+}
+
+namespace {
+
+/// A gripper target: finger-centre position (m) and yaw (rad).
+using GripperTarget = std::array<double, 4>;  // x, y, z, yaw
+
+double targetDistance(const GripperTarget& a, const GripperTarget& b) {
+  // Yaw counts as the arc length of a point 5 cm from the axis.
+  return std::hypot(std::hypot(a[0] - b[0], a[1] - b[1]), std::hypot(a[2] - b[2], 0.05 * (a[3] - b[3])));
+}
+
+GripperTarget lerp(const GripperTarget& a, const GripperTarget& b, double s) {
+  GripperTarget out;
+  for (int k = 0; k < 4; ++k) out[k] = a[k] + s * (b[k] - a[k]);
+  return out;
+}
+
+Isometry3 bodyPose(const mjData* d, int body) {
+  Isometry3 T = Isometry3::Identity();
+  T.translation() = Vec3(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
+  const mjtNum* q = d->xquat + 4 * body;  // (w, x, y, z)
+  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  return T;
+}
+
+}  // namespace
+
+struct PhysicsWorld::Impl {
+  Scene scene;
+  PhysicsSettings settings;
+  std::string xml;
+  mjModel* model = nullptr;
+  mjData* data = nullptr;
+  std::vector<int> object_body;  // -1 for static objects
+  std::array<int, 4> qpos{}, dof{}, actuator{};
+  std::array<int, 2> finger_geom{};
+  std::set<int> static_geoms;
+  GripperTarget park{};
+  GripperTarget target{};
+
+  ~Impl() {
+    if (data) mj_deleteData(data);
+    if (model) mj_deleteModel(model);
+  }
+
+  void load() {
+    mjVFS vfs;
+    mj_defaultVFS(&vfs);
+    const char* name = "tactex_scene.xml";
+    if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(xml.size())) != 0) {
+      mj_deleteVFS(&vfs);
+      throw std::runtime_error("MuJoCo: cannot allocate the in-memory model file");
+    }
+    const int file = mj_findFileVFS(&vfs, name);
+    std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs.filedata[file]));
+    std::array<char, 1000> error{};
+    model = mj_loadXML(name, &vfs, error.data(), static_cast<int>(error.size()));
+    mj_deleteVFS(&vfs);
+    if (!model) throw InputError(scene.source, std::string("MuJoCo rejected the scene's model: ") + error.data());
+    data = mj_makeData(model);
+
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+      if (scene.objects[i].is_static) {
+        object_body.push_back(-1);
+        for (int g = 0; g < model->ngeom; ++g) {
+          const char* n = mj_id2name(model, mjOBJ_GEOM, g);
+          if (n && std::string(n).rfind(mjcf::objectGeomPrefix(i), 0) == 0) static_geoms.insert(g);
+        }
+      } else {
+        object_body.push_back(mj_name2id(model, mjOBJ_BODY, mjcf::objectBody(i).c_str()));
+      }
+    }
+    for (int j = 0; j < 4; ++j) {
+      const int joint = mj_name2id(model, mjOBJ_JOINT, mjcf::kGripperJoints[j]);
+      qpos[j] = model->jnt_qposadr[joint];
+      dof[j] = model->jnt_dofadr[joint];
+      actuator[j] = mj_name2id(model, mjOBJ_ACTUATOR, (std::string("act_") + mjcf::kGripperJoints[j]).c_str());
+    }
+    for (int side = 0; side < 2; ++side) finger_geom[side] = mj_name2id(model, mjOBJ_GEOM, mjcf::kFingers[side]);
+
+    park = {scene.robot.base.x(), scene.robot.base.y(), mjcf::parkHeight(scene, settings), M_PI / 2};
+    for (int j = 0; j < 4; ++j) data->qpos[qpos[j]] = park[j];
+    target = park;
+    mj_forward(model, data);
+  }
+
+  GripperTarget gripper() const {
+    return {data->qpos[qpos[0]], data->qpos[qpos[1]], data->qpos[qpos[2]], data->qpos[qpos[3]]};
+  }
+
+  void step() {
+    for (int j = 0; j < 4; ++j) data->ctrl[actuator[j]] = target[j];
+    // Feed-forward the gripper's weight so the z actuator holds the commanded height.
+    data->ctrl[actuator[2]] += settings.gripper_mass * 9.81 / settings.position_gain;
+    mj_step(model, data);
+  }
+
+  bool fingerTouchesStatic() const {
+    for (int c = 0; c < data->ncon; ++c) {
+      const mjContact& con = data->contact[c];
+      for (int side = 0; side < 2; ++side) {
+        if ((con.geom1 == finger_geom[side] && static_geoms.count(con.geom2)) ||
+            (con.geom2 == finger_geom[side] && static_geoms.count(con.geom1)))
+          return true;
+      }
+    }
+    return false;
+  }
+
+  double maxObjectSpeed() const {
+    double fastest = 0.0;
+    for (int body : object_body) {
+      if (body < 0) continue;
+      const int joint = model->body_jntadr[body];
+      const mjtNum* v = data->qvel + model->jnt_dofadr[joint];
+      // Linear speed of the body origin plus the rim speed of a 10 cm object turning.
+      fastest = std::max(fastest, std::hypot(v[0], v[1], v[2]) + 0.1 * std::hypot(v[3], v[4], v[5]));
+    }
+    return fastest;
+  }
+
+  struct FollowResult {
+    bool blocked = false;
+    bool touched_static = false;
+  };
+
+  /// Moves the target along `path` at `speed`; with `pushing`, detects saturation (blocked) and
+  /// records the gripper's path.
+  FollowResult follow(const std::vector<GripperTarget>& path, double speed, bool pushing, PushOutcome* outcome) {
+    FollowResult result;
+    const double dt = model->opt.timestep;
+    const double saturation = 0.8 * scene.robot.max_push_force / settings.position_gain;  // m of lag
+    double saturated_for = 0.0;
+    GripperTarget last_sample = gripper();
+    if (pushing && outcome) outcome->gripper_path.push_back({last_sample[0], last_sample[1], last_sample[3]});
+    auto track = [&]() {
+      step();
+      ++outcome->steps;
+      const GripperTarget q = gripper();
+      if (pushing) {
+        result.touched_static |= fingerTouchesStatic();
+        const double lag = std::hypot(target[0] - q[0], target[1] - q[1]);
+        saturated_for = lag > saturation ? saturated_for + dt : 0.0;
+        if (saturated_for > settings.blocked_time) result.blocked = true;
+        if (targetDistance(q, last_sample) >= settings.path_sample) {
+          outcome->gripper_path.push_back({q[0], q[1], q[3]});
+          last_sample = q;
+        }
+      } else if (std::abs(target[2] - q[2]) > 0.01) {
+        saturated_for += dt;  // the fingers landed on something on the way down
+        if (saturated_for > settings.blocked_time) result.blocked = true;
+      } else {
+        saturated_for = 0.0;
+      }
+    };
+    for (size_t k = 0; k + 1 < path.size() && !result.blocked; ++k) {
+      const double length = targetDistance(path[k], path[k + 1]);
+      const long steps = std::max(1L, static_cast<long>(std::ceil(length / (speed * dt))));
+      for (long s = 1; s <= steps && !result.blocked; ++s) {
+        target = lerp(path[k], path[k + 1], static_cast<double>(s) / static_cast<double>(steps));
+        track();
+      }
+    }
+    // Let the gripper catch up with the final target (at most 1 s).
+    for (int s = 0; s < static_cast<int>(1.0 / dt) && !result.blocked; ++s) {
+      if (targetDistance(gripper(), target) < 0.002) break;
+      track();
+    }
+    if (pushing && outcome) {
+      const GripperTarget q = gripper();
+      outcome->gripper_path.push_back({q[0], q[1], q[3]});
+    }
+    return result;
+  }
+
+  std::vector<Isometry3> poses() const {
+    std::vector<Isometry3> out;
+    for (size_t i = 0; i < scene.objects.size(); ++i)
+      out.push_back(object_body[i] < 0 ? scene.objects[i].T_world_object : bodyPose(data, object_body[i]));
+    return out;
+  }
+
+  void settle(PushOutcome& outcome) {
+    const double dt = model->opt.timestep;
+    double calm = 0.0;
+    for (double t = 0.0; t < settings.max_settle_time; t += dt) {
+      step();
+      ++outcome.steps;
+      calm = maxObjectSpeed() < settings.settle_speed ? calm + dt : 0.0;
+      if (calm >= 0.1) break;
+    }
+  }
+};
+
+PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsSettings& settings) : impl_(std::make_unique<Impl>()) {
+  if (const std::string problem = settings.validate(); !problem.empty())
+    throw std::invalid_argument("PhysicsSettings: " + problem);
+  impl_->scene = scene;
+  impl_->settings = settings;
+  impl_->xml = mjcf::buildMjcf(scene, settings);
+  impl_->load();
+  PushOutcome ignored;
+  impl_->settle(ignored);
+}
+
+PhysicsWorld::~PhysicsWorld() = default;
+
+std::vector<Isometry3> PhysicsWorld::objectPoses() const { return impl_->poses(); }
+
+GripperWaypoint PhysicsWorld::gripperPose() const {
+  const auto q = impl_->gripper();
+  return {q[0], q[1], q[3]};
+}
+double PhysicsWorld::gripperHeight() const { return impl_->gripper()[2]; }
+double PhysicsWorld::time() const { return impl_->data->time; }
+const std::string& PhysicsWorld::mjcf() const { return impl_->xml; }
+
+PushOutcome PhysicsWorld::execute(const PushAction& action) {
+  if (const std::string problem = checkAction(action, impl_->scene); !problem.empty())
+    throw InputError("push action: " + problem);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double sim0 = impl_->data->time;
+  Impl& w = *impl_;
+  PushOutcome outcome;
+  outcome.poses_before = w.poses();
+
+  const GripperSpec& g = w.scene.robot.gripper;
+  const std::vector<GripperWaypoint> way = gripperWaypoints(action, g.finger_radius);
+  // Finger centres at the push height, but the finger tips at least 3 mm above the table.
+  const double z_push = std::max(action.height, g.finger_length / 2 + 0.003);
+  const double z_safe = w.park[2];
+  // Come down a little behind the first contact, then push from there.
+  const double back = w.settings.approach_setback;
+  std::vector<GripperTarget> push{
+      {way.front().x - back * std::cos(way.front().yaw), way.front().y - back * std::sin(way.front().yaw), z_push,
+       way.front().yaw}};
+  for (const GripperWaypoint& p : way) push.push_back({p.x, p.y, z_push, p.yaw});
+  const GripperTarget above_start{push.front()[0], push.front()[1], z_safe, push.front()[3]};
+
+  Impl::FollowResult r;
+  w.follow({w.gripper(), above_start}, w.settings.transit_speed, false, &outcome);  // approach in the air
+  r = w.follow({above_start, push.front()}, w.settings.transit_speed / 2, false, &outcome);  // descend
+  const bool landed_on_something = r.blocked;
+  if (!landed_on_something) r = w.follow(push, w.settings.push_speed, true, &outcome);
+  w.follow({w.gripper(), {w.gripper()[0], w.gripper()[1], z_safe, w.gripper()[3]}}, w.settings.transit_speed / 2, false,
+           &outcome);  // lift
+  w.follow({w.gripper(), w.park}, w.settings.transit_speed, false, &outcome);  // retract out of view
+  w.settle(outcome);
+  outcome.poses_after = w.poses();
+
+  if (r.blocked) {
+    outcome.status = PushStatus::kBlocked;
+    outcome.detail = landed_on_something ? "the fingers landed on something on the way down"
+                                         : "the gripper stopped: the push force limit was reached";
+  } else if (r.touched_static) {
+    outcome.status = PushStatus::kTouchedStatic;
+    outcome.detail = "a finger touched an object fixed to the table";
+  } else {
+    const TableSpec& table = w.scene.table;
+    for (size_t i = 0; i < w.scene.objects.size() && outcome.status == PushStatus::kOk; ++i) {
+      const SceneObject& o = w.scene.objects[i];
+      if (o.is_static) continue;
+      const Vec3 c = outcome.poses_after[i] * objectCentroid(o);
+      const Vec3 z_before = outcome.poses_before[i].linear().col(2), z_after = outcome.poses_after[i].linear().col(2);
+      if (std::abs(c.x()) > table.size.x() / 2 || std::abs(c.y()) > table.size.y() / 2 || c.z() < 0.0) {
+        outcome.status = PushStatus::kOffTable;
+        outcome.detail = "'" + o.id + "' left the table";
+      } else if (std::acos(std::clamp(z_before.dot(z_after), -1.0, 1.0)) > w.settings.tip_angle_deg * M_PI / 180.0) {
+        outcome.status = PushStatus::kTipped;
+        outcome.detail = "'" + o.id + "' tipped over";
+      }
+    }
+  }
+  outcome.simulated_seconds = impl_->data->time - sim0;
+  outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return outcome;
+}
+
+}  // namespace tactex::sim

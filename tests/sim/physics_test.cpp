@@ -1,0 +1,143 @@
+// Pushing with MuJoCo against the expectations: straight pushes translate, off-centre
+// pushes rotate, misses move nothing, static and too heavy objects block the force-limited gripper.
+
+#include <tactex/models/error.hpp>
+#include <tactex/models/pose_error.hpp>
+#include <tactex/sim/physics.hpp>
+#include <tactex_test/fixtures.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace tactex::sim {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+double yawOf(const Isometry3& T) { return std::atan2(T(1, 0), T(0, 0)); }
+
+/// A box 10 x 10 x 8 cm (0.3 kg) at the table centre.
+Scene boxScene(double mass = 0.3) {
+  Scene scene = test::singleBoxScene({0.10, 0.10, 0.08}, 0.0, 0.0);
+  scene.objects[0].mass = mass;
+  return scene;
+}
+
+PushAction translate(const Eigen::Vector2d& contact, const Eigen::Vector2d& direction, double distance,
+                     double height = 0.03) {
+  PushAction a;
+  a.type = PushAction::Type::kTranslate;
+  a.contact = contact;
+  a.direction = direction;
+  a.distance = distance;
+  a.height = height;
+  return a;
+}
+
+TEST(Physics, ObjectsRestWhereTheScenePutsThem) {
+  const Scene scene = test::defaultScene();
+  PhysicsWorld world(scene);
+  const auto poses = world.objectPoses();
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const PoseError e = poseError(poses[i], scene.objects[i].T_world_object, objectCentroid(scene.objects[i]));
+    EXPECT_LT(e.translation, 0.002) << scene.objects[i].id;
+    EXPECT_LT(e.rotation, 1.0 * kDeg) << scene.objects[i].id;
+  }
+}
+
+TEST(Physics, StraightPushThroughTheCentreTranslatesTheBox) {
+  const Scene scene = boxScene();
+  PhysicsWorld world(scene);
+  // The box's -x face is at x = -0.05; push along +x through its centre.
+  const PushOutcome out = world.execute(translate({-0.05, 0.0}, {1.0, 0.0}, 0.10));
+  ASSERT_EQ(out.status, PushStatus::kOk) << out.detail;
+  const Vec3 moved = out.poses_after[0].translation() - out.poses_before[0].translation();
+  EXPECT_NEAR(moved.x(), 0.10, 0.01);
+  EXPECT_NEAR(moved.y(), 0.0, 0.01);
+  EXPECT_LT(std::abs(yawOf(out.poses_after[0]) - yawOf(out.poses_before[0])), 2.0 * kDeg);
+  EXPECT_GT(out.gripper_path.size(), 5u);
+  EXPECT_GT(out.simulated_seconds, 5.0);  // 10 cm at 2 cm/s, plus approach and retreat
+}
+
+TEST(Physics, OffCentrePushRotatesTheBox) {
+  PhysicsWorld world(boxScene());
+  // The fingers are 6.6 cm apart: with the gripper centred 6 cm off the box's axis, one finger
+  // misses and the other pushes 2.7 cm off-centre.
+  const PushOutcome out = world.execute(translate({-0.05, 0.06}, {1.0, 0.0}, 0.08));
+  ASSERT_EQ(out.status, PushStatus::kOk) << out.detail;
+  // Pushed at +y of its centre along +x: it turns clockwise (negative yaw).
+  EXPECT_LT(yawOf(out.poses_after[0]) - yawOf(out.poses_before[0]), -5.0 * kDeg);
+}
+
+TEST(Physics, APushThatMissesMovesNothing) {
+  PhysicsWorld world(boxScene());
+  const PushOutcome out = world.execute(translate({-0.05, 0.25}, {1.0, 0.0}, 0.10));
+  ASSERT_EQ(out.status, PushStatus::kOk) << out.detail;
+  EXPECT_LT((out.poses_after[0].translation() - out.poses_before[0].translation()).norm(), 0.001);
+}
+
+TEST(Physics, RotationalPushTurnsTheBox) {
+  // A long box 20 x 5 cm, turned about a point near its far end (where a box pushed near one end
+  // pivots): the arc is centred 1 cm in from the -x end on the -y face and starts on that face
+  // 7.5 cm past the middle, where its tangent points into the face.
+  Scene scene = test::singleBoxScene({0.20, 0.05, 0.06});
+  scene.objects[0].mass = 0.3;
+  PhysicsWorld world(scene);
+  PushAction a;
+  a.type = PushAction::Type::kRotate;
+  a.center = {-0.09, -0.025};
+  a.contact = {0.075, -0.025};
+  a.angle = 30.0 * kDeg;  // counter-clockwise
+  a.height = 0.03;
+  const PushOutcome out = world.execute(a);
+  ASSERT_EQ(out.status, PushStatus::kOk) << out.detail;
+  EXPECT_NEAR(yawOf(out.poses_after[0]) - yawOf(out.poses_before[0]), 30.0 * kDeg, 6.0 * kDeg);
+}
+
+TEST(Physics, PushingAStaticObjectIsBlockedAndNothingMoves) {
+  Scene scene = boxScene();
+  scene.objects[0].is_static = true;
+  PhysicsWorld world(scene);
+  const PushOutcome out = world.execute(translate({-0.05, 0.0}, {1.0, 0.0}, 0.10));
+  EXPECT_EQ(out.status, PushStatus::kBlocked) << out.detail;
+  EXPECT_TRUE(out.poses_after[0].isApprox(out.poses_before[0]));
+}
+
+TEST(Physics, AnObjectTooHeavyForTheForceLimitBlocks) {
+  // Friction 0.5 x 9.81 x 10 kg = 49 N > 20 N.
+  PhysicsWorld world(boxScene(10.0));
+  const PushOutcome out = world.execute(translate({-0.05, 0.0}, {1.0, 0.0}, 0.10));
+  EXPECT_EQ(out.status, PushStatus::kBlocked) << out.detail;
+  EXPECT_LT((out.poses_after[0].translation() - out.poses_before[0].translation()).norm(), 0.01);
+}
+
+TEST(Physics, TheGripperEndsParkedOutsideEveryObject) {
+  const Scene scene = boxScene();
+  PhysicsWorld world(scene);
+  world.execute(translate({-0.05, 0.0}, {1.0, 0.0}, 0.10));
+  const GripperWaypoint g = world.gripperPose();
+  EXPECT_NEAR(g.x, scene.robot.base.x(), 0.01);
+  EXPECT_NEAR(g.y, scene.robot.base.y(), 0.01);
+  EXPECT_GT(world.gripperHeight(), 0.08 + scene.robot.gripper.finger_length / 2);
+}
+
+TEST(Physics, SameActionsSamePoses) {
+  const Scene scene = boxScene();
+  PhysicsWorld a(scene), b(scene);
+  const PushOutcome oa = a.execute(translate({-0.05, 0.02}, {1.0, 0.0}, 0.06));
+  const PushOutcome ob = b.execute(translate({-0.05, 0.02}, {1.0, 0.0}, 0.06));
+  EXPECT_TRUE(oa.poses_after[0].isApprox(ob.poses_after[0], 1e-12));
+}
+
+TEST(Physics, ActionsThatCannotRunAreErrorsBeforeAnythingMoves) {
+  PhysicsWorld world(boxScene());
+  PushAction unknown = translate({-0.05, 0.0}, {1.0, 0.0}, 0.1);
+  unknown.target = "no_such_object";
+  EXPECT_THROW(world.execute(unknown), InputError);
+  EXPECT_THROW(world.execute(translate({2.0, 0.0}, {1.0, 0.0}, 0.1)), InputError);
+  EXPECT_EQ(world.time(), PhysicsWorld(boxScene()).time());
+}
+
+}  // namespace
+}  // namespace tactex::sim
