@@ -1,16 +1,20 @@
 # The `tactex` command: one small executable with subcommands.
 
-# The default scene is embedded so `tactex demo` runs from any folder.
-set(EMBEDDED_SCENE ${PROJECT_SOURCE_DIR}/configs/scenes/tabletop.yaml)
-set(EMBEDDED_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_scene.cpp)
-add_custom_command(
-  OUTPUT ${EMBEDDED_CPP}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${EMBEDDED_SCENE} -DOUTPUT=${EMBEDDED_CPP}
-          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
-  DEPENDS ${EMBEDDED_SCENE} ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
-  COMMENT "Embedding the default scene")
+# The default scene and the demo's pushes are embedded so `tactex demo` runs from any folder.
+function(tactex_embed input function output_var)
+  set(output ${CMAKE_CURRENT_BINARY_DIR}/${function}.cpp)
+  add_custom_command(
+    OUTPUT ${output}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${output} -DFUNCTION=${function}
+            -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+    DEPENDS ${input} ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+    COMMENT "Embedding ${input}")
+  set(${output_var} ${output} PARENT_SCOPE)
+endfunction()
+tactex_embed(${PROJECT_SOURCE_DIR}/configs/scenes/tabletop.yaml embeddedDefaultScene EMBEDDED_SCENE)
+tactex_embed(${PROJECT_SOURCE_DIR}/configs/actions/tabletop_demo.yaml embeddedDemoActions EMBEDDED_ACTIONS)
 
-add_executable(tactex main.cpp render_job.cpp ${EMBEDDED_CPP})
+add_executable(tactex main.cpp capture_job.cpp ${EMBEDDED_SCENE} ${EMBEDDED_ACTIONS})
 target_include_directories(tactex PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tactex PRIVATE tactex::sim CLI11::CLI11)
 tactex_warnings(tactex)

@@ -1,7 +1,8 @@
 // tactex — command-line entry point. Each subcommand fills the same settings structs that YAML does.
 
-#include "render_job.hpp"
+#include "capture_job.hpp"
 
+#include <tactex/models/action_io.hpp>
 #include <tactex/models/error.hpp>
 #include <tactex/models/scene_io.hpp>
 
@@ -12,11 +13,25 @@
 
 namespace {
 
-void printSummary(const std::string& out, const tactex::RenderSummary& s) {
+void printSummary(const std::string& out, const tactex::CaptureSummary& s) {
   std::cout << "wrote " << s.frames << " frame(s) of " << s.states << " state(s) to " << out << " ("
-            << s.seconds_rendering * 1e3 / std::max(1, s.frames) << " ms/frame rendering, "
-            << s.seconds_total << " s in all)\n"
-            << "  pictures: " << (std::filesystem::path(out) / "preview").string() << "/\n";
+            << s.seconds_rendering * 1e3 / std::max(1, s.frames) << " ms/frame rendering, " << s.seconds_total
+            << " s in all)\n";
+  for (size_t k = 0; k < s.statuses.size(); ++k)
+    std::cout << "  action " << k << ": " << tactex::toString(s.statuses[k]) << "\n";
+  if (!s.statuses.empty())
+    std::cout << "  physics: " << s.seconds_simulated << " s simulated in " << s.seconds_physics << " s ("
+              << s.seconds_simulated / std::max(s.seconds_physics, 1e-9) << "x real time)\n";
+  std::cout << "  pictures: " << (std::filesystem::path(out) / "preview").string() << "/\n";
+}
+
+/// --out, --frames and --seed, shared by the subcommands that write captures.
+void addCaptureOptions(CLI::App* cmd, tactex::CaptureOptions& options, bool out_required) {
+  auto* out = cmd->add_option("--out", options.out, "Output capture folder (replaced when complete)");
+  if (out_required) out->required();
+  else out->capture_default_str();
+  cmd->add_option("--frames", options.frames, "Static frames per state")->capture_default_str();
+  cmd->add_option("--seed", options.seed, "Sensor noise seed")->capture_default_str();
 }
 
 }  // namespace
@@ -26,21 +41,24 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "tactex 0.1.0");
 
-  std::string scene_path;
-  tactex::RenderOptions render;
+  std::string scene_path, actions_path;
+  tactex::CaptureOptions render, simulate, demo;
   auto* render_cmd = app.add_subcommand("render", "Render a scene with the simulated RGB-D sensor into a capture folder");
   render_cmd->add_option("--scene", scene_path, "Scene file (YAML, see notebooks_docs/scene-format.md)")->required();
-  render_cmd->add_option("--out", render.out, "Output capture folder (replaced when complete)")->required();
-  render_cmd->add_option("--frames", render.frames, "Static frames per state")->capture_default_str();
-  render_cmd->add_option("--seed", render.seed, "Sensor noise seed")->capture_default_str();
+  addCaptureOptions(render_cmd, render, true);
 
-  tactex::RenderOptions demo;
+  auto* simulate_cmd = app.add_subcommand(
+      "simulate", "Render a scene, execute scripted pushes (MuJoCo), render after each, write one capture");
+  simulate_cmd->add_option("--scene", scene_path, "Scene file (YAML)")->required();
+  simulate_cmd->add_option("--actions", actions_path, "Actions file (YAML, see notebooks_docs/actions-format.md)")
+      ->required();
+  addCaptureOptions(simulate_cmd, simulate, true);
+
   demo.out = "out/demo";
   demo.frames = 5;
-  auto* demo_cmd = app.add_subcommand("demo", "Render the embedded default scene (configs/scenes/tabletop.yaml) into out/demo");
-  demo_cmd->add_option("--out", demo.out, "Output capture folder")->capture_default_str();
-  demo_cmd->add_option("--frames", demo.frames, "Static frames per state")->capture_default_str();
-  demo_cmd->add_option("--seed", demo.seed, "Sensor noise seed")->capture_default_str();
+  auto* demo_cmd = app.add_subcommand(
+      "demo", "Push the embedded default scene (configs/scenes/tabletop.yaml) with configs/actions/tabletop_demo.yaml");
+  addCaptureOptions(demo_cmd, demo, false);
 
   try {
     app.parse(argc, argv);
@@ -51,11 +69,17 @@ int main(int argc, char** argv) {
   try {
     if (*render_cmd) {
       const tactex::Scene scene = tactex::loadScene(scene_path);
-      printSummary(render.out, tactex::renderCapture(scene, render));
+      printSummary(render.out, tactex::runCapture(scene, {}, render));
+    } else if (*simulate_cmd) {
+      const tactex::Scene scene = tactex::loadScene(scene_path);
+      auto actions = tactex::loadActions(actions_path, scene);  // every action checked before anything runs
+      printSummary(simulate.out, tactex::runCapture(scene, std::move(actions), simulate));
     } else if (*demo_cmd) {
-      const tactex::Scene scene =
-          tactex::parseScene(tactex::embeddedDefaultScene(), "tabletop.yaml (embedded)", ".");
-      printSummary(demo.out, tactex::renderCapture(scene, demo));
+      const tactex::Scene scene = tactex::parseScene(tactex::embeddedDefaultScene(), "tabletop.yaml (embedded)", ".");
+      const std::string name = "tabletop_demo.yaml (embedded)";
+      auto actions = tactex::parseActions(tactex::embeddedDemoActions(), name);
+      tactex::checkActions(actions, scene, name);
+      printSummary(demo.out, tactex::runCapture(scene, std::move(actions), demo));
     }
   } catch (const tactex::InputError& e) {
     std::cerr << "tactex: error: " << e.what() << "\n";

@@ -63,6 +63,36 @@ Image<Rgb8> sideBySide(const std::vector<Image<Rgb8>>& images, int gap, Rgb8 gap
   return out;
 }
 
+Image<Rgb8> contactSheet(const std::vector<Image<Rgb8>>& images, int columns, int shrink, int gap, Rgb8 gap_color) {
+  if (images.empty()) return {};
+  if (columns < 1 || shrink < 1 || gap < 0) throw std::invalid_argument("contactSheet: bad layout");
+  const int w = images.front().width / shrink, h = images.front().height / shrink;
+  const int n = static_cast<int>(images.size());
+  const int cols = std::min(columns, n), rows = (n + columns - 1) / columns;
+  Image<Rgb8> out(cols * w + (cols - 1) * gap, rows * h + (rows - 1) * gap, gap_color);
+  for (int k = 0; k < n; ++k) {
+    const Image<Rgb8>& image = images[static_cast<size_t>(k)];
+    if (image.width != images.front().width || image.height != images.front().height)
+      throw std::invalid_argument("contactSheet: images differ in size");
+    const int x0 = (k % columns) * (w + gap), y0 = (k / columns) * (h + gap);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        int r = 0, g = 0, b = 0;
+        for (int dv = 0; dv < shrink; ++dv)
+          for (int du = 0; du < shrink; ++du) {
+            const Rgb8& p = image(u * shrink + du, v * shrink + dv);
+            r += p.r;
+            g += p.g;
+            b += p.b;
+          }
+        const int area = shrink * shrink;
+        out(x0 + u, y0 + v) = Rgb8{static_cast<std::uint8_t>(r / area), static_cast<std::uint8_t>(g / area),
+                                   static_cast<std::uint8_t>(b / area)};
+      }
+  }
+  return out;
+}
+
 Rgb8 instanceColor(std::uint16_t mask_value) {
   // A qualitative palette (Tableau 10 without its grey), cycled: neighbouring values stay distinct.
   static constexpr Rgb8 kPalette[] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}, {148, 103, 189},

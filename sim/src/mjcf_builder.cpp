@@ -58,7 +58,7 @@ std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings) {
     // Elliptic friction cones with impratio > 1 keep resting and slowly pushed objects from creeping
     // (MuJoCo documentation, "Computation: friction cones"); multi-point convex collision gives a
     // mesh resting on the table slab several contacts instead of one it could pivot and sink on.
-    << "  <option timestep=\"" << settings.timestep << "\" cone=\"elliptic\" impratio=\"10\" gravity=\"0 0 -9.81\">"
+    << "  <option timestep=\"" << settings.timestep << "\" cone=\"elliptic\" impratio=\"10\" iterations=\"20\" tolerance=\"1e-6\" gravity=\"0 0 -9.81\">"
     << "<flag multiccd=\"enable\"/></option>\n"
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << "  <size njmax=\"2000\" nconmax=\"1000\"/>\n"

@@ -45,7 +45,7 @@ std::string readFile(const fs::path& path) {
 }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"render", "demo"}) {
+  for (const char* sub : {"render", "simulate", "demo"}) {
     const CommandResult run = tactex(std::string(sub) + " --help");
     EXPECT_EQ(run.exit_code, 0) << sub;
     EXPECT_NE(run.output.find("--out"), std::string::npos) << sub << ": " << run.output;
@@ -72,6 +72,40 @@ TEST(Cli, RenderWritesACaptureWithPreviewsAndIsDeterministic) {
   // Another seed: other depth.
   ASSERT_EQ(tactex("render --scene " + scene + " --out " + (dir / "c").string() + " --seed 10").exit_code, 0);
   EXPECT_NE(readFile(dir / "a" / capture.frames[0].depth), readFile(dir / "c" / capture.frames[0].depth));
+}
+
+TEST(Cli, SimulateExecutesTheScriptedPushesAndRecordsThem) {
+  const fs::path dir = test::scratchFolder("simulate");
+  const CommandResult run = tactex("simulate --scene " + test::sourcePath("configs/scenes/tabletop.yaml") +
+                                   " --actions " + test::sourcePath("configs/actions/tabletop_demo.yaml") +
+                                   " --out " + (dir / "cap").string() + " --frames 2 --seed 4");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const Capture capture = readCapture((dir / "cap").string());
+  ASSERT_EQ(capture.stateCount(), 4);
+  ASSERT_EQ(capture.frames.size(), 8u);
+  ASSERT_EQ(capture.actions.size(), 3u);
+  for (const CaptureAction& a : capture.actions) EXPECT_EQ(a.text.at("status"), "ok") << a.after_state;
+  // The first push moves the can 8 cm along +x; the others leave it where it is.
+  const auto& can = capture.ground_truth_poses.at("can");
+  ASSERT_EQ(can.size(), 4u);
+  EXPECT_NEAR(can[1][0] - can[0][0], 0.08, 0.02);
+  EXPECT_NEAR(can[3][0], can[1][0], 0.002);
+  EXPECT_TRUE(fs::is_regular_file(dir / "cap" / "preview" / "states.png"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "cap" / "preview" / "mask_state003.png"));
+}
+
+TEST(Cli, ActionsThatCannotRunAreRejectedBeforeAnythingRuns) {
+  const fs::path dir = test::scratchFolder("bad_actions");
+  std::ofstream(dir / "push.yaml") << "- {type: translate, contact: [0.0, 0.0], direction: [1, 0], distance: 0.1, "
+                                      "target: no_such_object}\n";
+  const fs::path out = dir / "out";
+  const CommandResult run = tactex("simulate --scene " + test::sourcePath("configs/scenes/tabletop.yaml") +
+                                   " --actions " + (dir / "push.yaml").string() + " --out " + out.string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+  EXPECT_NE(run.output.find("push.yaml"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("no_such_object"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Cli, BadSceneIsOneLineNamingTheFileAndWritesNothing) {

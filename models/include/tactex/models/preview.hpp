@@ -27,6 +27,11 @@ Image<Rgb8> maskOverlay(const Image<Rgb8>& color, const Image<std::uint16_t>& in
 /// Images of one height placed left to right, separated by `gap` pixels of `gap_color`.
 Image<Rgb8> sideBySide(const std::vector<Image<Rgb8>>& images, int gap = 4, Rgb8 gap_color = {255, 255, 255});
 
+/// Images of one size shrunk by `shrink` (box filter) and laid out `columns` to a row, left to right
+/// then top to bottom, `gap` pixels apart: e.g. one picture per scene state.
+Image<Rgb8> contactSheet(const std::vector<Image<Rgb8>>& images, int columns, int shrink = 2, int gap = 4,
+                         Rgb8 gap_color = {255, 255, 255});
+
 /// A distinct colour for a mask value (a 9-colour qualitative palette, cycled).
 Rgb8 instanceColor(std::uint16_t mask_value);
 

@@ -12,7 +12,7 @@
 namespace tactex::sim {
 
 struct PhysicsSettings {
-  double timestep = 0.002;        // s
+  double timestep = 0.004;        // s
   double push_speed = 0.02;       // m/s along the push path (quasi-static)
   double transit_speed = 0.25;    // m/s for moves in the air
   double clearance = 0.08;        // m above the tallest object for moves in the air
