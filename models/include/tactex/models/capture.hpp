@@ -33,11 +33,11 @@ struct CaptureFrameInfo {
   double time = 0.0;      // s
 };
 
-/// What moved the scene between state `after_state` and `after_state + 1`. The physics issue's
-/// pushes fill `numbers` (e.g. start, end, force) and `text` (e.g. object id).
+/// What moved the scene between state `after_state` and `after_state + 1`, as generic numbers and
+/// text; pushes map to and from it with toCaptureAction / fromCaptureAction (action_io.hpp).
 struct CaptureAction {
   int after_state = 0;
-  std::string type;                                   // e.g. "push"
+  std::string type;                                   // e.g. "translate"
   std::map<std::string, std::vector<double>> numbers;  // SI units
   std::map<std::string, std::string> text;
 };
