@@ -2,3 +2,7 @@
 add_executable(tactex_bench_sensor bench_sensor.cpp)
 target_link_libraries(tactex_bench_sensor PRIVATE tactex::sim tactex_test_fixtures benchmark::benchmark)
 tactex_warnings(tactex_bench_sensor)
+
+add_executable(tactex_bench_physics bench_physics.cpp)
+target_link_libraries(tactex_bench_physics PRIVATE tactex::sim tactex_test_fixtures benchmark::benchmark)
+tactex_warnings(tactex_bench_physics)

@@ -78,6 +78,13 @@ double restingHeight(const TriangleMesh& mesh, double /*yaw*/) {
   return -static_cast<double>(min_z);
 }
 
+double restingHeight(const SceneObject& object, double yaw) {
+  if (object.convex_pieces.empty()) return restingHeight(object.mesh, yaw);
+  double height = -std::numeric_limits<double>::infinity();
+  for (const TriangleMesh& piece : object.convex_pieces) height = std::max(height, restingHeight(piece, yaw));
+  return height;
+}
+
 Eigen::Vector3d objectCentroid(const SceneObject& object) { return centroid(object.mesh); }
 
 std::string checkScene(const Scene& scene) {

@@ -255,7 +255,7 @@ SceneObject readObject(const Value& v, const std::vector<SceneObject>& earlier) 
   object.color = color(m.get("color"), object.color);
   object.symmetric = m.boolean("symmetric", object.symmetric);
   object.is_static = m.boolean("static", object.is_static);
-  object.T_world_object = fromPose2(object.rest, restingHeight(object.mesh, object.rest.yaw));
+  object.T_world_object = fromPose2(object.rest, restingHeight(object, object.rest.yaw));
   return object;
 }
 

@@ -101,7 +101,9 @@ std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings) {
   }
 
   // The gripper: two vertical cylinder fingers side by side across the push direction (local y), on a
-  // body that slides in x, y, z and turns about z, driven by force-limited position actuators.
+  // body that slides in x, y, z and turns about z, driven by force-limited position actuators. The
+  // fingers have priority 1 so their own friction (0.3) holds in their contacts, not MuJoCo's
+  // default of the larger of the two geoms'.
   const double offset = g.finger_gap / 2 + g.finger_radius;
   const double m = settings.gripper_mass;
   x << "    <body name=\"" << kGripperBody << "\" pos=\"0 0 0\">\n"
@@ -112,7 +114,7 @@ std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings) {
     << "      <inertial pos=\"0 0 0\" mass=\"" << m << "\" diaginertia=\"0.01 0.01 0.01\"/>\n";
   for (int side = 0; side < 2; ++side)
     x << "      <geom name=\"" << kFingers[side] << "\" type=\"cylinder\" size=\"" << g.finger_radius << ' ' << g.finger_length / 2
-      << "\" pos=\"0 " << (side == 0 ? offset : -offset) << " 0\" friction=\"0.05 0.005 0.0001\"/>\n";
+      << "\" pos=\"0 " << (side == 0 ? offset : -offset) << " 0\" friction=\"0.3 0.005 0.0001\" priority=\"1\"/>\n";
   x << "    </body>\n  </worldbody>\n  <actuator>\n";
   const double F = scene.robot.max_push_force;
   for (int j = 0; j < 4; ++j) {

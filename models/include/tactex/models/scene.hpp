@@ -86,6 +86,10 @@ struct Scene {
 
 /// Height z at which a mesh posed with `yaw` rests on the table (its lowest vertex at z = 0).
 double restingHeight(const TriangleMesh& mesh, double yaw);
+/// The same for an object: what touches the table is its collision geometry, so the lowest vertex
+/// of its convex pieces, or of its mesh when it has none (a scanned visual mesh may hang below its
+/// collision pieces by millimetres).
+double restingHeight(const SceneObject& object, double yaw);
 
 /// Object-frame centroid of the object's mesh (the point pose errors are measured at).
 Eigen::Vector3d objectCentroid(const SceneObject& object);
