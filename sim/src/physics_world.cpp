@@ -1,6 +1,7 @@
 #include "mjcf_builder.hpp"
 
 #include <tactex/models/error.hpp>
+#include <tactex/models/footprint.hpp>
 #include <tactex/sim/physics.hpp>
 
 #include <mujoco/mujoco.h>
@@ -9,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -54,22 +56,46 @@ Isometry3 bodyPose(const mjData* d, int body) {
 struct PhysicsWorld::Impl {
   Scene scene;
   PhysicsSettings settings;
+  GripperTarget park{};
+  std::vector<Isometry3> current;  // object poses between pushes
+  double simulated = 0.0;          // s, over all pushes
+
+  // The model of one push. Only the objects a push may move are free bodies; the others are frozen
+  // into the world body for speed, and a push that touches a frozen object is run again with it
+  // free (active-set simulation: the result is that of simulating everything).
   std::string xml;
   mjModel* model = nullptr;
   mjData* data = nullptr;
-  std::vector<int> object_body;  // -1 for static objects
+  std::vector<int> object_body;       // -1 for static and frozen objects
+  std::map<int, size_t> frozen_geom;  // geom id -> object index, for frozen movable objects
+  std::set<size_t> touched_frozen;
   std::array<int, 4> qpos{}, dof{}, actuator{};
   std::array<int, 2> finger_geom{};
   std::set<int> static_geoms;
-  GripperTarget park{};
   GripperTarget target{};
 
-  ~Impl() {
+  ~Impl() { release(); }
+
+  void release() {
     if (data) mj_deleteData(data);
     if (model) mj_deleteModel(model);
+    data = nullptr;
+    model = nullptr;
   }
 
-  void load() {
+  /// Builds the model with the objects at `current`, free where `movable`, and the gripper parked.
+  void build(const std::vector<bool>& movable) {
+    release();
+    Scene posed = scene;
+    for (size_t i = 0; i < posed.objects.size(); ++i) {
+      posed.objects[i].T_world_object = current[i];
+      posed.objects[i].is_static = scene.objects[i].is_static || !movable[i];
+    }
+    xml = mjcf::buildMjcf(posed, settings);
+    load(movable);
+  }
+
+  void load(const std::vector<bool>& movable) {
     mjVFS vfs;
     mj_defaultVFS(&vfs);
     const char* name = "tactex_scene.xml";
@@ -85,12 +111,19 @@ struct PhysicsWorld::Impl {
     if (!model) throw InputError(scene.source, std::string("MuJoCo rejected the scene's model: ") + error.data());
     data = mj_makeData(model);
 
+    object_body.clear();
+    frozen_geom.clear();
+    static_geoms.clear();
+    touched_frozen.clear();
     for (size_t i = 0; i < scene.objects.size(); ++i) {
-      if (scene.objects[i].is_static) {
+      const bool is_static = scene.objects[i].is_static;
+      if (is_static || !movable[i]) {
         object_body.push_back(-1);
         for (int g = 0; g < model->ngeom; ++g) {
           const char* n = mj_id2name(model, mjOBJ_GEOM, g);
-          if (n && std::string(n).rfind(mjcf::objectGeomPrefix(i), 0) == 0) static_geoms.insert(g);
+          if (!n || std::string(n).rfind(mjcf::objectGeomPrefix(i), 0) != 0) continue;
+          if (is_static) static_geoms.insert(g);
+          else frozen_geom[g] = i;
         }
       } else {
         object_body.push_back(mj_name2id(model, mjOBJ_BODY, mjcf::objectBody(i).c_str()));
@@ -104,7 +137,6 @@ struct PhysicsWorld::Impl {
     }
     for (int side = 0; side < 2; ++side) finger_geom[side] = mj_name2id(model, mjOBJ_GEOM, mjcf::kFingers[side]);
 
-    park = {scene.robot.base.x(), scene.robot.base.y(), mjcf::parkHeight(scene, settings), M_PI / 2};
     for (int j = 0; j < 4; ++j) data->qpos[qpos[j]] = park[j];
     target = park;
     mj_forward(model, data);
@@ -119,6 +151,13 @@ struct PhysicsWorld::Impl {
     // Feed-forward the gripper's weight so the z actuator holds the commanded height.
     data->ctrl[actuator[2]] += settings.gripper_mass * 9.81 / settings.position_gain;
     mj_step(model, data);
+    // Anything moving that touches a frozen object: that object must be free in this push.
+    for (int c = 0; c < data->ncon && !frozen_geom.empty(); ++c) {
+      for (int g : {data->contact[c].geom1, data->contact[c].geom2}) {
+        const auto it = frozen_geom.find(g);
+        if (it != frozen_geom.end()) touched_frozen.insert(it->second);
+      }
+    }
   }
 
   bool fingerTouchesStatic() const {
@@ -202,8 +241,25 @@ struct PhysicsWorld::Impl {
   std::vector<Isometry3> poses() const {
     std::vector<Isometry3> out;
     for (size_t i = 0; i < scene.objects.size(); ++i)
-      out.push_back(object_body[i] < 0 ? scene.objects[i].T_world_object : bodyPose(data, object_body[i]));
+      out.push_back(object_body[i] < 0 ? current[i] : bodyPose(data, object_body[i]));
     return out;
+  }
+
+  /// Objects the push may touch: footprints near the region the fingers sweep.
+  std::vector<bool> activeSet(const std::vector<GripperTarget>& push) const {
+    const GripperSpec& g = scene.robot.gripper;
+    const double offset = g.finger_gap / 2 + g.finger_radius;
+    std::vector<Vec2> fingers;
+    for (const GripperTarget& p : push)
+      for (double side : {-offset, offset})
+        fingers.emplace_back(p[0] - side * std::sin(p[3]), p[1] + side * std::cos(p[3]));
+    const Polygon2 sweep = convexHull(fingers);
+    std::vector<bool> active(scene.objects.size(), false);
+    for (size_t i = 0; i < scene.objects.size(); ++i)
+      active[i] = !scene.objects[i].is_static &&
+                  (!settings.freeze_distant_objects ||
+                   polygonDistance(footprint(scene.objects[i].mesh, current[i]), sweep) < g.finger_radius + 0.02);
+    return active;
   }
 
   void settle(PushOutcome& outcome) {
@@ -223,10 +279,14 @@ PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsSettings& settings) 
     throw std::invalid_argument("PhysicsSettings: " + problem);
   impl_->scene = scene;
   impl_->settings = settings;
-  impl_->xml = mjcf::buildMjcf(scene, settings);
-  impl_->load();
+  impl_->park = {scene.robot.base.x(), scene.robot.base.y(), mjcf::parkHeight(scene, settings), M_PI / 2};
+  for (const SceneObject& object : scene.objects) impl_->current.push_back(object.T_world_object);
+  // Everything free once, to let the objects settle on the table.
+  impl_->build(std::vector<bool>(scene.objects.size(), true));
   PushOutcome ignored;
   impl_->settle(ignored);
+  impl_->current = impl_->poses();
+  impl_->simulated = impl_->data->time;
 }
 
 PhysicsWorld::~PhysicsWorld() = default;
@@ -238,17 +298,14 @@ GripperWaypoint PhysicsWorld::gripperPose() const {
   return {q[0], q[1], q[3]};
 }
 double PhysicsWorld::gripperHeight() const { return impl_->gripper()[2]; }
-double PhysicsWorld::time() const { return impl_->data->time; }
+double PhysicsWorld::time() const { return impl_->simulated; }
 const std::string& PhysicsWorld::mjcf() const { return impl_->xml; }
 
 PushOutcome PhysicsWorld::execute(const PushAction& action) {
   if (const std::string problem = checkAction(action, impl_->scene); !problem.empty())
     throw InputError("push action: " + problem);
   const auto wall0 = std::chrono::steady_clock::now();
-  const double sim0 = impl_->data->time;
   Impl& w = *impl_;
-  PushOutcome outcome;
-  outcome.poses_before = w.poses();
 
   const GripperSpec& g = w.scene.robot.gripper;
   const std::vector<GripperWaypoint> way = gripperWaypoints(action, g.finger_radius);
@@ -263,16 +320,35 @@ PushOutcome PhysicsWorld::execute(const PushAction& action) {
   for (const GripperWaypoint& p : way) push.push_back({p.x, p.y, z_push, p.yaw});
   const GripperTarget above_start{push.front()[0], push.front()[1], z_safe, push.front()[3]};
 
+  PushOutcome outcome;
   Impl::FollowResult r;
-  w.follow({w.gripper(), above_start}, w.settings.transit_speed, false, &outcome);  // approach in the air
-  r = w.follow({above_start, push.front()}, w.settings.transit_speed / 2, false, &outcome);  // descend
-  const bool landed_on_something = r.blocked;
-  if (!landed_on_something) r = w.follow(push, w.settings.push_speed, true, &outcome);
-  w.follow({w.gripper(), {w.gripper()[0], w.gripper()[1], z_safe, w.gripper()[3]}}, w.settings.transit_speed / 2, false,
-           &outcome);  // lift
-  w.follow({w.gripper(), w.park}, w.settings.transit_speed, false, &outcome);  // retract out of view
-  w.settle(outcome);
+  bool landed_on_something = false;
+  for (std::vector<bool> movable = w.activeSet(push);;) {
+    w.build(movable);
+    outcome = PushOutcome{};
+    outcome.poses_before = w.current;
+    w.follow({w.gripper(), above_start}, w.settings.transit_speed, false, &outcome);  // approach in the air
+    r = w.follow({above_start, push.front()}, w.settings.transit_speed / 2, false, &outcome);  // descend
+    landed_on_something = r.blocked;
+    if (!landed_on_something) r = w.follow(push, w.settings.push_speed, true, &outcome);
+    w.follow({w.gripper(), {w.gripper()[0], w.gripper()[1], z_safe, w.gripper()[3]}}, w.settings.transit_speed / 2,
+             false, &outcome);  // lift
+    w.follow({w.gripper(), w.park}, w.settings.transit_speed, false, &outcome);  // retract out of view
+    w.settle(outcome);
+    for (int warning : {mjWARN_CONTACTFULL, mjWARN_CNSTRFULL})
+      if (w.data->warning[warning].number > 0)
+        throw std::runtime_error("MuJoCo ran out of contact or constraint space in this push (scene '" +
+                                 w.scene.source + "'): raise the buffers in mjcf_builder.cpp");
+    for (int warning : {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC})
+      if (w.data->warning[warning].number > 0)
+        throw std::runtime_error("MuJoCo's simulation diverged in this push (scene '" + w.scene.source + "')");
+    if (w.touched_frozen.empty()) break;
+    for (size_t i : w.touched_frozen) movable[i] = true;  // run the push again with them free
+  }
   outcome.poses_after = w.poses();
+  outcome.simulated_seconds = w.data->time;
+  w.current = outcome.poses_after;
+  w.simulated += outcome.simulated_seconds;
 
   if (r.blocked) {
     outcome.status = PushStatus::kBlocked;
@@ -297,7 +373,6 @@ PushOutcome PhysicsWorld::execute(const PushAction& action) {
       }
     }
   }
-  outcome.simulated_seconds = impl_->data->time - sim0;
   outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return outcome;
 }

@@ -130,6 +130,29 @@ TEST(Physics, SameActionsSamePoses) {
   EXPECT_TRUE(oa.poses_after[0].isApprox(ob.poses_after[0], 1e-12));
 }
 
+TEST(Physics, APushedObjectPushesTheNextOneAndFreezingDistantObjectsChangesNothing) {
+  // Box A pushed 15 cm into box B, which starts out of the fingers' reach (frozen at first).
+  Scene scene = boxScene();
+  SceneObject b = scene.objects[0];
+  b.id = "b";
+  b.mask_value = 2;
+  b.T_world_object.translation().x() = 0.20;
+  scene.objects.push_back(b);
+  const PushAction push = translate({-0.05, 0.0}, {1.0, 0.0}, 0.15);
+  PhysicsSettings all_free;
+  all_free.freeze_distant_objects = false;
+  PhysicsWorld frozen(scene), free(scene, all_free);
+  const PushOutcome f = frozen.execute(push), a = free.execute(push);
+  ASSERT_EQ(f.status, PushStatus::kOk) << f.detail;
+  ASSERT_EQ(a.status, PushStatus::kOk) << a.detail;
+  EXPECT_GT(f.poses_after[1].translation().x() - f.poses_before[1].translation().x(), 0.03);  // B was pushed
+  for (size_t i = 0; i < 2; ++i) {
+    const PoseError e = poseError(f.poses_after[i], a.poses_after[i], objectCentroid(scene.objects[i]));
+    EXPECT_LT(e.translation, 0.002) << scene.objects[i].id;
+    EXPECT_LT(e.rotation, 1.0 * kDeg) << scene.objects[i].id;
+  }
+}
+
 TEST(Physics, ActionsThatCannotRunAreErrorsBeforeAnythingMoves) {
   PhysicsWorld world(boxScene());
   PushAction unknown = translate({-0.05, 0.0}, {1.0, 0.0}, 0.1);

@@ -26,6 +26,8 @@ struct PhysicsSettings {
   double max_settle_time = 3.0;   // s
   double tip_angle_deg = 20.0;    // deg of an object's vertical axis from its start: tipped
   double path_sample = 0.01;      // m between recorded gripper-path samples
+  bool freeze_distant_objects = true;  // simulate only objects the push can reach (re-run when it
+                                       // reaches a frozen one): the same result, several times faster
 
   std::string validate() const;  // "" when usable
 };
