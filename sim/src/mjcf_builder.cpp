@@ -46,8 +46,27 @@ double tallest(const Scene& scene) {
 
 }  // namespace
 
-double parkHeight(const Scene& scene, const PhysicsSettings& settings) {
-  return tallest(scene) + settings.clearance + scene.robot.gripper.finger_length;
+Eigen::Vector3d parkPosition(const Scene& scene, const PhysicsSettings& settings) {
+  const double z = tallest(scene) + settings.clearance + scene.robot.gripper.finger_length;
+  const PinholeCamera& camera = scene.camera;
+  const Isometry3 T_camera_world = camera.T_world_camera.inverse();
+  auto inView = [&](const Eigen::Vector3d& p_world) {
+    const Vec3 p = T_camera_world * p_world;
+    if (p.z() <= 0.0) return false;
+    const Vec2 uv = camera.project(p);
+    const double margin = 0.1 * camera.K.width;  // px: the fingers have size
+    return uv.x() > -margin && uv.x() < camera.K.width + margin && uv.y() > -margin && uv.y() < camera.K.height + margin;
+  };
+  // Sideways from the base, nearest first, then straight up above it.
+  const Vec2 base = scene.robot.base;
+  for (double d = 0.0; d <= scene.robot.reach_max; d += 0.05)
+    for (double side : {1.0, -1.0}) {
+      const Eigen::Vector3d p(base.x() + side * d, base.y(), z);
+      if (!inView(p)) return p;
+    }
+  for (double h = z; h < 3.0; h += 0.05)
+    if (!inView({base.x(), base.y(), h})) return {base.x(), base.y(), h};
+  return {base.x(), base.y(), 3.0};
 }
 
 std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings) {

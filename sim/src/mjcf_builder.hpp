@@ -15,8 +15,9 @@ inline const char* kGripperBody = "gripper";
 inline const char* kFingers[2] = {"finger_left", "finger_right"};
 inline const char* kGripperJoints[4] = {"gripper_x", "gripper_y", "gripper_z", "gripper_yaw"};
 
-/// Height of the parked gripper's finger centres and its xy: above the robot base.
-double parkHeight(const Scene& scene, const PhysicsSettings& settings);
+/// Where the gripper waits between pushes (finger centres, m): within reach of the robot base, above
+/// every object, and outside the camera's view, so that the sensor sees the scene unobstructed.
+Eigen::Vector3d parkPosition(const Scene& scene, const PhysicsSettings& settings);
 
 std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings);
 

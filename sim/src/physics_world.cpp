@@ -279,7 +279,8 @@ PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsSettings& settings) 
     throw std::invalid_argument("PhysicsSettings: " + problem);
   impl_->scene = scene;
   impl_->settings = settings;
-  impl_->park = {scene.robot.base.x(), scene.robot.base.y(), mjcf::parkHeight(scene, settings), M_PI / 2};
+  const Eigen::Vector3d park = mjcf::parkPosition(scene, settings);
+  impl_->park = {park.x(), park.y(), park.z(), M_PI / 2};
   for (const SceneObject& object : scene.objects) impl_->current.push_back(object.T_world_object);
   // Everything free once, to let the objects settle on the table.
   impl_->build(std::vector<bool>(scene.objects.size(), true));

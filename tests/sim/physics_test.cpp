@@ -112,14 +112,20 @@ TEST(Physics, AnObjectTooHeavyForTheForceLimitBlocks) {
   EXPECT_LT((out.poses_after[0].translation() - out.poses_before[0].translation()).norm(), 0.01);
 }
 
-TEST(Physics, TheGripperEndsParkedOutsideEveryObject) {
+TEST(Physics, TheGripperEndsParkedAboveTheObjectsAndOutOfTheCamerasView) {
   const Scene scene = boxScene();
   PhysicsWorld world(scene);
+  const GripperWaypoint start = world.gripperPose();
   world.execute(translate({-0.05, 0.0}, {1.0, 0.0}, 0.10));
   const GripperWaypoint g = world.gripperPose();
-  EXPECT_NEAR(g.x, scene.robot.base.x(), 0.01);
-  EXPECT_NEAR(g.y, scene.robot.base.y(), 0.01);
-  EXPECT_GT(world.gripperHeight(), 0.08 + scene.robot.gripper.finger_length / 2);
+  EXPECT_NEAR(g.x, start.x, 0.005);
+  EXPECT_NEAR(g.y, start.y, 0.005);
+  EXPECT_LE(std::hypot(g.x - scene.robot.base.x(), g.y - scene.robot.base.y()), scene.robot.reach_max);
+  EXPECT_GT(world.gripperHeight(), 0.08 + scene.robot.gripper.finger_length / 2);  // above the box
+  const Vec3 p = scene.camera.T_world_camera.inverse() * Vec3(g.x, g.y, world.gripperHeight());
+  const Vec2 uv = scene.camera.project(p);
+  EXPECT_TRUE(p.z() <= 0 || uv.x() < 0 || uv.x() > scene.camera.K.width || uv.y() < 0 || uv.y() > scene.camera.K.height)
+      << "parked gripper at pixel " << uv.transpose();
 }
 
 TEST(Physics, SameActionsSamePoses) {

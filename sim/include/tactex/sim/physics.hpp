@@ -45,8 +45,8 @@ struct PushOutcome {
 
 class PhysicsWorld {
  public:
-  /// Builds the MuJoCo model from the scene (objects at their scene poses, the gripper parked above
-  /// the robot base out of the camera's view) and lets it settle.
+  /// Builds the MuJoCo model from the scene (objects at their scene poses, the gripper parked beside
+  /// the robot base, above the objects and out of the camera's view) and lets it settle.
   explicit PhysicsWorld(const Scene& scene, const PhysicsSettings& settings = {});
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
@@ -58,8 +58,8 @@ class PhysicsWorld {
   GripperWaypoint gripperPose() const;
   double gripperHeight() const;
 
-  /// Approaches from above, follows the action's waypoints at push_speed, lifts, retracts and waits
-  /// for the objects to come to rest. Throws InputError when checkAction() rejects the action.
+  /// Approaches from above, follows the action's waypoints at push_speed, lifts, retracts to the park
+  /// position and waits for the objects to come to rest. Throws InputError when checkAction() rejects the action.
   PushOutcome execute(const PushAction& action);
 
   double time() const;            // simulated s
