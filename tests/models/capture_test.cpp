@@ -20,34 +20,16 @@ namespace fs = std::filesystem;
 namespace tactex {
 namespace {
 
-// ---- helpers ------------------------------------------------------------------------------------
+using test::inputError;
+using test::writeText;
 
-/// what() of the InputError `f` throws; a test failure when it throws nothing or something else.
-std::string inputError(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.find('\n'), std::string::npos) << "message is not one line: " << what;
-    return what;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected InputError, nothing was thrown";
-  return "";
-}
+// ---- helpers ------------------------------------------------------------------------------------
 
 std::string readText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-void writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
 }
 
 void replaceOnce(std::string& text, const std::string& from, const std::string& to) {

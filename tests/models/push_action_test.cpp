@@ -23,6 +23,10 @@ namespace fs = std::filesystem;
 namespace tactex {
 namespace {
 
+using test::inputError;
+using test::writeText;
+using test::yamlFiles;
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFinger = 0.008;  // m, the default scene's finger radius
 constexpr double kStep = 0.005;    // m
@@ -30,35 +34,6 @@ constexpr double kStep = 0.005;    // m
 double deg(double degrees) { return degrees * kPi / 180.0; }
 double wrap(double a) { return std::remainder(a, 2 * kPi); }
 double gap(const GripperWaypoint& a, const GripperWaypoint& b) { return std::hypot(b.x - a.x, b.y - a.y); }
-
-/// what() of the InputError `f` throws (one line); a test failure when it throws nothing or something else.
-std::string inputError(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.find('\n'), std::string::npos) << "message is not one line: " << what;
-    return what;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected InputError, nothing was thrown";
-  return "";
-}
-
-void writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-std::vector<fs::path> yamlFiles(const std::string& folder) {
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(test::sourcePath(folder)))
-    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
-  std::sort(files.begin(), files.end());
-  return files;
-}
 
 PushAction translate(Vec2 contact, Vec2 direction, double distance) {
   PushAction a;
@@ -444,18 +419,18 @@ TEST(ActionsFile, SceneChecksRunBeforeAnythingAndNameTheAction) {
 
 TEST(ActionsFile, FixturesGoodLoadAgainstTheDefaultSceneAndSchemaBadAreRejected) {
   const Scene scene = test::defaultScene();
-  const std::vector<fs::path> good = yamlFiles("tests/fixtures/actions/good");
+  const std::vector<std::string> good = yamlFiles("tests/fixtures/actions/good");
   ASSERT_FALSE(good.empty());
-  for (const fs::path& path : good) {
+  for (const fs::path path : good) {
     EXPECT_NO_THROW({
       const std::vector<PushAction> actions = loadActions(path.string(), scene);
       EXPECT_FALSE(actions.empty()) << path;
       for (const PushAction& a : actions) EXPECT_GE(gripperWaypoints(a, kFinger).size(), 2u) << path;
     }) << path;
   }
-  const std::vector<fs::path> bad = yamlFiles("tests/fixtures/actions/schema_bad");
+  const std::vector<std::string> bad = yamlFiles("tests/fixtures/actions/schema_bad");
   ASSERT_FALSE(bad.empty());
-  for (const fs::path& path : bad) {
+  for (const fs::path path : bad) {
     const std::string error = inputError([&] { loadActions(path.string(), scene); });
     EXPECT_EQ(error.rfind(path.string() + ":", 0), 0u) << path << ": " << error;
   }

@@ -24,15 +24,11 @@ namespace fs = std::filesystem;
 namespace tactex {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using test::inputError;
+using test::writeText;
+using test::yamlFiles;
 
-std::vector<fs::path> yamlFiles(const std::string& folder) {
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(test::sourcePath(folder)))
-    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
-  std::sort(files.begin(), files.end());
-  return files;
-}
+constexpr double kPi = 3.14159265358979323846;
 
 /// The InputError message of loading `path`, or "" when it loads.
 std::string loadError(const std::string& path) {
@@ -148,7 +144,7 @@ TEST(SceneDefault, CameraIsTheDocumentedOne) {
 TEST(SceneFixtures, EveryGoodFixtureLoads) {
   const auto files = yamlFiles("tests/fixtures/scenes/good");
   ASSERT_GE(files.size(), 3u);
-  for (const fs::path& file : files) {
+  for (const fs::path file : files) {
     const std::string error = loadError(file.string());
     EXPECT_EQ(error, "") << file;
     if (!error.empty()) continue;
@@ -161,7 +157,7 @@ TEST(SceneFixtures, EveryGoodFixtureLoads) {
 TEST(SceneFixtures, EveryBadFixtureFailsWithItsMessage) {
   const auto files = yamlFiles("tests/fixtures/scenes/bad");
   ASSERT_GE(files.size(), 30u);
-  for (const fs::path& file : files) {
+  for (const fs::path file : files) {
     std::ifstream in(file);
     std::string first_line;
     std::getline(in, first_line);
@@ -181,7 +177,7 @@ TEST(SceneFixtures, EveryBadFixtureFailsWithItsMessage) {
 TEST(SceneFixtures, WhatTheSchemaRejectsTheReaderRejectsToo) {
   const auto files = yamlFiles("tests/fixtures/scenes/schema_bad");
   ASSERT_GE(files.size(), 10u);
-  for (const fs::path& file : files) EXPECT_NE(loadError(file.string()), "") << file << " loaded";
+  for (const fs::path file : files) EXPECT_NE(loadError(file.string()), "") << file << " loaded";
 }
 
 TEST(SceneFixtures, MissingSceneFile) {
