@@ -30,11 +30,39 @@ std::string vertices(const TriangleMesh& mesh) {
   return s.str();
 }
 
-/// The collision pieces of an object: its convex pieces, or its whole mesh (MuJoCo takes the hull).
+/// True when the object collides as a MuJoCo primitive: a procedural box or cylinder without
+/// pieces of its own (their meshes are centred on the primitive's frame; primitives collide
+/// faster, and exactly).
+bool isPrimitive(const SceneObject& object) {
+  return object.convex_pieces.empty() &&
+         (object.shape.type == ShapeSpec::Type::kBox || object.shape.type == ShapeSpec::Type::kCylinder);
+}
+
+/// The mesh collision pieces of an object: its convex pieces, or its whole mesh (MuJoCo takes the
+/// hull); none for a primitive.
 std::vector<const TriangleMesh*> pieces(const SceneObject& object) {
   std::vector<const TriangleMesh*> out;
+  if (isPrimitive(object)) return out;
   for (const TriangleMesh& p : object.convex_pieces) out.push_back(&p);
   if (out.empty()) out.push_back(&object.mesh);
+  return out;
+}
+
+/// The shape attributes of each collision geom of object i.
+std::vector<std::string> collisionShapes(const SceneObject& object, size_t i) {
+  std::ostringstream s;
+  s << std::setprecision(9);
+  if (isPrimitive(object) && object.shape.type == ShapeSpec::Type::kBox) {
+    s << "type=\"box\" size=\"" << vec(object.shape.size / 2) << "\"";
+    return {s.str()};
+  }
+  if (isPrimitive(object)) {
+    s << "type=\"cylinder\" size=\"" << object.shape.radius << ' ' << object.shape.height / 2 << "\"";
+    return {s.str()};
+  }
+  std::vector<std::string> out;
+  for (size_t k = 0; k < pieces(object).size(); ++k)
+    out.push_back("type=\"mesh\" mesh=\"" + objectGeomPrefix(i) + std::to_string(k) + "\"");
   return out;
 }
 
@@ -99,12 +127,11 @@ std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings) {
 
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& o = scene.objects[i];
-    const auto ps = pieces(o);
+    const auto shapes = collisionShapes(o, i);
     const std::string friction = std::to_string(o.friction) + " 0.005 0.0001";
     if (o.is_static) {  // fixed to the table: geoms of the world body
-      for (size_t k = 0; k < ps.size(); ++k)
-        x << "    <geom name=\"" << objectGeomPrefix(i) << k << "\" type=\"mesh\" mesh=\"" << objectGeomPrefix(i) << k
-          << "\" pos=\"" << vec(o.T_world_object.translation()) << "\" quat=\"" << quat(o.T_world_object.linear())
+      for (size_t k = 0; k < shapes.size(); ++k)
+        x << "    <geom name=\"" << objectGeomPrefix(i) << k << "\" " << shapes[k] << " pos=\"" << vec(o.T_world_object.translation()) << "\" quat=\"" << quat(o.T_world_object.linear())
           << "\" friction=\"" << friction << "\"/>\n";
       continue;
     }
@@ -115,9 +142,8 @@ std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings) {
       << "      <freejoint/>\n"
       << "      <inertial pos=\"" << vec(mp.center) << "\" mass=\"" << o.mass << "\" fullinertia=\"" << I(0, 0) << ' '
       << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' ' << I(0, 2) << ' ' << I(1, 2) << "\"/>\n";
-    for (size_t k = 0; k < ps.size(); ++k)
-      x << "      <geom name=\"" << objectGeomPrefix(i) << k << "\" type=\"mesh\" mesh=\"" << objectGeomPrefix(i) << k
-        << "\" friction=\"" << friction << "\"/>\n";
+    for (size_t k = 0; k < shapes.size(); ++k)
+      x << "      <geom name=\"" << objectGeomPrefix(i) << k << "\" " << shapes[k] << " friction=\"" << friction << "\"/>\n";
     x << "    </body>\n";
   }
 
