@@ -1,5 +1,5 @@
 # Two set-up commands for a fresh Debian 12 machine (as root):
-#   make demo   install packages, build (Release), render the default scene into out/demo/
+#   make demo   install packages, build (Release), push the default scene and capture it into out/demo/
 #   make test   install packages, build, run the test suite (ctest)
 # Variables: BUILD_DIR (build), JOBS (all cores), WERROR (ON in CI), CTEST_ARGS.
 

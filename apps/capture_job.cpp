@@ -69,7 +69,9 @@ CaptureSummary runCapture(const Scene& scene, std::vector<PushAction> actions, c
     sensor.setObjectPoses(T_world_objects);
     for (int k = 0; k < options.frames; ++k, ++frame_index) {
       const auto r0 = Clock::now();
-      const RgbdFrame frame = sensor.render(static_cast<std::uint64_t>(frame_index), frame_index * options.frame_period);
+      // Frames come frame_period apart; each push adds its simulated duration.
+      const double time = frame_index * options.frame_period + summary.seconds_simulated;
+      const RgbdFrame frame = sensor.render(static_cast<std::uint64_t>(frame_index), time);
       summary.seconds_rendering += since(r0);
       writer.addFrame(frame, state);
       if (k == 0) {  // one set of pictures per state
@@ -100,6 +102,7 @@ CaptureSummary runCapture(const Scene& scene, std::vector<PushAction> actions, c
     actions[k].status = outcome.status;
     actions[k].gripper_path = outcome.gripper_path;
     summary.statuses.push_back(outcome.status);
+    summary.details.push_back(outcome.detail);
     writer.addAction(toCaptureAction(actions[k], static_cast<int>(k)));
     renderState(static_cast<int>(k) + 1, outcome.poses_after);
   }

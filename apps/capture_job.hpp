@@ -24,6 +24,7 @@ struct CaptureSummary {
   int frames = 0;
   int states = 0;
   std::vector<PushStatus> statuses;  // one per action
+  std::vector<std::string> details;  // one per action: what went wrong, "" when ok
   double seconds_rendering = 0.0;    // wall time inside the sensor
   double seconds_physics = 0.0;      // wall time inside the physics
   double seconds_simulated = 0.0;    // simulated time of all pushes

@@ -18,7 +18,8 @@ void printSummary(const std::string& out, const tactex::CaptureSummary& s) {
             << s.seconds_rendering * 1e3 / std::max(1, s.frames) << " ms/frame rendering, " << s.seconds_total
             << " s in all)\n";
   for (size_t k = 0; k < s.statuses.size(); ++k)
-    std::cout << "  action " << k << ": " << tactex::toString(s.statuses[k]) << "\n";
+    std::cout << "  action " << k << ": " << tactex::toString(s.statuses[k])
+              << (s.details[k].empty() ? "" : " (" + s.details[k] + ")") << "\n";
   if (!s.statuses.empty())
     std::cout << "  physics: " << s.seconds_simulated << " s simulated in " << s.seconds_physics << " s ("
               << s.seconds_simulated / std::max(s.seconds_physics, 1e-9) << "x real time)\n";

@@ -60,8 +60,9 @@ void readExecuted(const Value& v, PushAction& a) {
 PushAction readAction(const Value& v) {
   const Map m(v);
   PushAction a;
-  a.type = choice<Type>(m.require("type"), "action type",
-                        {{"translate", Type::kTranslate}, {"rotate", Type::kRotate}, {"waypoints", Type::kWaypoints}});
+  std::vector<std::pair<std::string, Type>> types;  // the names toString(Type) gives
+  for (Type t : {Type::kTranslate, Type::kRotate, Type::kWaypoints}) types.emplace_back(toString(t), t);
+  a.type = choice<Type>(m.require("type"), "action type", types);
   switch (a.type) {
     case Type::kTranslate:
       m.allow({"type", "contact", "direction", "distance", "height", "target", "executed"});

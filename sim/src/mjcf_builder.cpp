@@ -108,9 +108,11 @@ std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings) {
     << "  <option timestep=\"" << settings.timestep << "\" cone=\"elliptic\" impratio=\"10\" iterations=\"20\" tolerance=\"1e-6\" gravity=\"0 0 -9.81\">"
     << "<flag multiccd=\"enable\"/></option>\n"
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
-    // Buffers sized for tabletop scenes (the YCB tests use at most 21 contacts, 63 constraint rows and
-    // 3.2k stack numbers): small buffers keep model building cheap; PhysicsWorld checks for overflow.
-    << "  <size njmax=\"1200\" nconmax=\"300\" nstack=\"50000\"/>\n"
+    // Buffers for tabletop scenes (the tests use at most 21 contacts, 63 constraint rows and 3.2k
+    // stack numbers): smaller than MuJoCo's defaults, so building a model per push stays cheap.
+    // PhysicsWorld turns full contact or constraint buffers into errors; a stack overflow is fatal
+    // in MuJoCo 2.2.2, hence the 60x margin on the stack.
+    << "  <size njmax=\"1200\" nconmax=\"300\" nstack=\"200000\"/>\n"
     << "  <default><geom condim=\"3\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\"/></default>\n"
     << "  <asset>\n";
   for (size_t i = 0; i < scene.objects.size(); ++i) {
@@ -163,11 +165,13 @@ std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings) {
     x << "      <geom name=\"" << kFingers[side] << "\" type=\"cylinder\" size=\"" << g.finger_radius << ' ' << g.finger_length / 2
       << "\" pos=\"0 " << (side == 0 ? offset : -offset) << " 0\" friction=\"0.3 0.005 0.0001\" priority=\"1\"/>\n";
   x << "    </body>\n  </worldbody>\n  <actuator>\n";
-  const double F = scene.robot.max_push_force;
-  for (int j = 0; j < 4; ++j) {
+  // x and y are motors: PhysicsWorld computes their force and limits its length to
+  // max_push_force, so the limit holds in every push direction.
+  for (int j = 0; j < 2; ++j) x << "    <motor name=\"act_" << kGripperJoints[j] << "\" joint=\"" << kGripperJoints[j] << "\"/>\n";
+  for (int j = 2; j < 4; ++j) {
     const double kp = j == 3 ? settings.yaw_gain : settings.position_gain;
     // Lifting is not pushing: z may use 5x the push force limit (and carries the gripper's weight).
-    const double limit = j == 3 ? settings.max_yaw_torque : j == 2 ? 5 * F + m * 9.81 : F;
+    const double limit = j == 3 ? settings.max_yaw_torque : 5 * scene.robot.max_push_force + m * 9.81;
     x << "    <position name=\"act_" << kGripperJoints[j] << "\" joint=\"" << kGripperJoints[j] << "\" kp=\"" << kp
       << "\" forcelimited=\"true\" forcerange=\"" << -limit << ' ' << limit << "\"/>\n";
   }

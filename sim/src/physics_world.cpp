@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <map>
 #include <set>
@@ -43,6 +44,9 @@ GripperTarget lerp(const GripperTarget& a, const GripperTarget& b, double s) {
   return out;
 }
 
+/// The gripper's pose as a waypoint, yaw wrapped to (-pi, pi].
+GripperWaypoint waypointOf(const GripperTarget& q) { return {q[0], q[1], std::remainder(q[3], 2 * M_PI)}; }
+
 Isometry3 bodyPose(const mjData* d, int body) {
   Isometry3 T = Isometry3::Identity();
   T.translation() = Vec3(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
@@ -69,7 +73,8 @@ struct PhysicsWorld::Impl {
   std::vector<int> object_body;       // -1 for static and frozen objects
   std::map<int, size_t> frozen_geom;  // geom id -> object index, for frozen movable objects
   std::set<size_t> touched_frozen;
-  std::array<int, 4> qpos{}, dof{}, actuator{};
+  std::array<int, 4> qpos{}, actuator{};
+  bool xy_saturated = false;  // the last step's push force was at max_push_force
   std::array<int, 2> finger_geom{};
   std::set<int> static_geoms;
   GripperTarget target{};
@@ -96,18 +101,18 @@ struct PhysicsWorld::Impl {
   }
 
   void load(const std::vector<bool>& movable) {
-    mjVFS vfs;
-    mj_defaultVFS(&vfs);
+    auto vfs = std::make_unique<mjVFS>();  // about 2 MB of file names: not for the stack
+    mj_defaultVFS(vfs.get());
     const char* name = "tactex_scene.xml";
-    if (mj_makeEmptyFileVFS(&vfs, name, static_cast<int>(xml.size())) != 0) {
-      mj_deleteVFS(&vfs);
+    if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) {
+      mj_deleteVFS(vfs.get());
       throw std::runtime_error("MuJoCo: cannot allocate the in-memory model file");
     }
-    const int file = mj_findFileVFS(&vfs, name);
-    std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs.filedata[file]));
+    const int file = mj_findFileVFS(vfs.get(), name);
+    std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[file]));
     std::array<char, 1000> error{};
-    model = mj_loadXML(name, &vfs, error.data(), static_cast<int>(error.size()));
-    mj_deleteVFS(&vfs);
+    model = mj_loadXML(name, vfs.get(), error.data(), static_cast<int>(error.size()));
+    mj_deleteVFS(vfs.get());
     if (!model) throw InputError(scene.source, std::string("MuJoCo rejected the scene's model: ") + error.data());
     data = mj_makeData(model);
 
@@ -132,7 +137,6 @@ struct PhysicsWorld::Impl {
     for (int j = 0; j < 4; ++j) {
       const int joint = mj_name2id(model, mjOBJ_JOINT, mjcf::kGripperJoints[j]);
       qpos[j] = model->jnt_qposadr[joint];
-      dof[j] = model->jnt_dofadr[joint];
       actuator[j] = mj_name2id(model, mjOBJ_ACTUATOR, (std::string("act_") + mjcf::kGripperJoints[j]).c_str());
     }
     for (int side = 0; side < 2; ++side) finger_geom[side] = mj_name2id(model, mjOBJ_GEOM, mjcf::kFingers[side]);
@@ -147,9 +151,17 @@ struct PhysicsWorld::Impl {
   }
 
   void step() {
-    for (int j = 0; j < 4; ++j) data->ctrl[actuator[j]] = target[j];
-    // Feed-forward the gripper's weight so the z actuator holds the commanded height.
-    data->ctrl[actuator[2]] += settings.gripper_mass * 9.81 / settings.position_gain;
+    // x, y: a proportional force towards the target, its length limited to max_push_force (the
+    // joints' damping adds the derivative part).
+    const double limit = scene.robot.max_push_force;
+    Eigen::Vector2d force = settings.position_gain * Eigen::Vector2d(target[0] - data->qpos[qpos[0]], target[1] - data->qpos[qpos[1]]);
+    xy_saturated = force.norm() > limit;
+    if (xy_saturated) force *= limit / force.norm();
+    data->ctrl[actuator[0]] = force.x();
+    data->ctrl[actuator[1]] = force.y();
+    // z, yaw: position actuators; feed-forward the gripper's weight so z holds the commanded height.
+    data->ctrl[actuator[2]] = target[2] + settings.gripper_mass * 9.81 / settings.position_gain;
+    data->ctrl[actuator[3]] = target[3];
     mj_step(model, data);
     // Anything moving that touches a frozen object: that object must be free in this push.
     for (int c = 0; c < data->ncon && !frozen_geom.empty(); ++c) {
@@ -191,24 +203,22 @@ struct PhysicsWorld::Impl {
 
   /// Moves the target along `path` at `speed`; with `pushing`, detects saturation (blocked) and
   /// records the gripper's path.
-  FollowResult follow(const std::vector<GripperTarget>& path, double speed, bool pushing, PushOutcome* outcome) {
+  FollowResult follow(const std::vector<GripperTarget>& path, double speed, bool pushing, PushOutcome& outcome) {
     FollowResult result;
     const double dt = model->opt.timestep;
-    const double saturation = 0.8 * scene.robot.max_push_force / settings.position_gain;  // m of lag
     double saturated_for = 0.0;
     GripperTarget last_sample = gripper();
-    if (pushing && outcome) outcome->gripper_path.push_back({last_sample[0], last_sample[1], last_sample[3]});
+    if (pushing) outcome.gripper_path.push_back(waypointOf(last_sample));
     auto track = [&]() {
       step();
-      ++outcome->steps;
+      ++outcome.steps;
       const GripperTarget q = gripper();
       if (pushing) {
         result.touched_static |= fingerTouchesStatic();
-        const double lag = std::hypot(target[0] - q[0], target[1] - q[1]);
-        saturated_for = lag > saturation ? saturated_for + dt : 0.0;
+        saturated_for = xy_saturated ? saturated_for + dt : 0.0;
         if (saturated_for > settings.blocked_time) result.blocked = true;
         if (targetDistance(q, last_sample) >= settings.path_sample) {
-          outcome->gripper_path.push_back({q[0], q[1], q[3]});
+          outcome.gripper_path.push_back(waypointOf(q));
           last_sample = q;
         }
       } else if (std::abs(target[2] - q[2]) > 0.01) {
@@ -231,10 +241,7 @@ struct PhysicsWorld::Impl {
       if (targetDistance(gripper(), target) < 0.002) break;
       track();
     }
-    if (pushing && outcome) {
-      const GripperTarget q = gripper();
-      outcome->gripper_path.push_back({q[0], q[1], q[3]});
-    }
+    if (pushing) outcome.gripper_path.push_back(waypointOf(gripper()));
     return result;
   }
 
@@ -294,10 +301,7 @@ PhysicsWorld::~PhysicsWorld() = default;
 
 std::vector<Isometry3> PhysicsWorld::objectPoses() const { return impl_->poses(); }
 
-GripperWaypoint PhysicsWorld::gripperPose() const {
-  const auto q = impl_->gripper();
-  return {q[0], q[1], q[3]};
-}
+GripperWaypoint PhysicsWorld::gripperPose() const { return waypointOf(impl_->gripper()); }
 double PhysicsWorld::gripperHeight() const { return impl_->gripper()[2]; }
 double PhysicsWorld::time() const { return impl_->simulated; }
 const std::string& PhysicsWorld::mjcf() const { return impl_->xml; }
@@ -319,6 +323,10 @@ PushOutcome PhysicsWorld::execute(const PushAction& action) {
       {way.front().x - back * std::cos(way.front().yaw), way.front().y - back * std::sin(way.front().yaw), z_push,
        way.front().yaw}};
   for (const GripperWaypoint& p : way) push.push_back({p.x, p.y, z_push, p.yaw});
+  // Waypoint yaws are wrapped to (-pi, pi]; unwrap them from the parked yaw so the hinge turns the
+  // short way at every step instead of a full turn where a path crosses +-pi.
+  double yaw = w.park[3];
+  for (GripperTarget& t : push) yaw = t[3] = yaw + std::remainder(t[3] - yaw, 2 * M_PI);
   const GripperTarget above_start{push.front()[0], push.front()[1], z_safe, push.front()[3]};
 
   PushOutcome outcome;
@@ -328,13 +336,13 @@ PushOutcome PhysicsWorld::execute(const PushAction& action) {
     w.build(movable);
     outcome = PushOutcome{};
     outcome.poses_before = w.current;
-    w.follow({w.gripper(), above_start}, w.settings.transit_speed, false, &outcome);  // approach in the air
-    r = w.follow({above_start, push.front()}, w.settings.transit_speed / 2, false, &outcome);  // descend
+    w.follow({w.gripper(), above_start}, w.settings.transit_speed, false, outcome);  // approach in the air
+    r = w.follow({above_start, push.front()}, w.settings.transit_speed / 2, false, outcome);  // descend
     landed_on_something = r.blocked;
-    if (!landed_on_something) r = w.follow(push, w.settings.push_speed, true, &outcome);
+    if (!landed_on_something) r = w.follow(push, w.settings.push_speed, true, outcome);
     w.follow({w.gripper(), {w.gripper()[0], w.gripper()[1], z_safe, w.gripper()[3]}}, w.settings.transit_speed / 2,
-             false, &outcome);  // lift
-    w.follow({w.gripper(), w.park}, w.settings.transit_speed, false, &outcome);  // retract out of view
+             false, outcome);  // lift
+    w.follow({w.gripper(), w.park}, w.settings.transit_speed, false, outcome);  // retract out of view
     w.settle(outcome);
     for (int warning : {mjWARN_CONTACTFULL, mjWARN_CNSTRFULL})
       if (w.data->warning[warning].number > 0)

@@ -90,7 +90,7 @@ void RgbdSensor::render(std::uint64_t frame_index, double time, RgbdFrame& frame
   if (!frame.color.sameSize(W, H)) frame.color = Image<Rgb8>(W, H);
   if (!frame.instance.sameSize(W, H)) frame.instance = Image<std::uint16_t>(W, H);
   if (settings_.ground_truth_depth) {
-    frame.depth_ground_truth = Image<float>(W, H);
+    if (!frame.depth_ground_truth.sameSize(W, H)) frame.depth_ground_truth = Image<float>(W, H);
     for (size_t i = 0; i < hits_.size(); ++i) frame.depth_ground_truth.data[i] = hits_.data[i].z;
   } else {
     frame.depth_ground_truth = Image<float>();

@@ -95,6 +95,37 @@ TEST(Physics, RotationalPushTurnsTheBox) {
   EXPECT_NEAR(yawOf(out.poses_after[0]) - yawOf(out.poses_before[0]), 30.0 * kDeg, 6.0 * kDeg);
 }
 
+TEST(Physics, ARotationalPushWhoseYawCrossesPiTurnsTheShortWay) {
+  // The rotational push above, turned by 75 deg about the origin: the push direction turns from
+  // 165 to 195 deg, across the +-pi seam of the waypoints' yaw.
+  const Eigen::Rotation2Dd R(75.0 * kDeg);
+  Scene scene = test::singleBoxScene({0.20, 0.05, 0.06});
+  scene.objects[0].mass = 0.3;
+  scene.objects[0].T_world_object.linear() = Eigen::AngleAxisd(75.0 * kDeg, Vec3::UnitZ()).toRotationMatrix();
+  PhysicsWorld world(scene);
+  PushAction a;
+  a.type = PushAction::Type::kRotate;
+  a.center = R * Eigen::Vector2d(-0.09, -0.025);
+  a.contact = R * Eigen::Vector2d(0.075, -0.025);
+  a.angle = 30.0 * kDeg;
+  a.height = 0.03;
+  const PushOutcome out = world.execute(a);
+  ASSERT_EQ(out.status, PushStatus::kOk) << out.detail;
+  const double turned = std::remainder(yawOf(out.poses_after[0]) - yawOf(out.poses_before[0]), 2 * M_PI);
+  EXPECT_NEAR(turned, 30.0 * kDeg, 6.0 * kDeg);
+  for (size_t k = 1; k < out.gripper_path.size(); ++k)  // recorded yaws stay wrapped, and change little
+    EXPECT_LT(std::abs(std::remainder(out.gripper_path[k].yaw - out.gripper_path[k - 1].yaw, 2 * M_PI)), 0.3) << k;
+}
+
+TEST(Physics, ADiagonalPushIsLimitedToTheSameForce) {
+  // Friction 0.5 x 9.81 x 5 kg = 24.5 N: more than the 20 N limit in any direction, less than the
+  // 28 N that limiting x and y separately would allow along a diagonal.
+  PhysicsWorld world(boxScene(5.0));
+  const Eigen::Vector2d d = Eigen::Vector2d(1.0, 1.0).normalized();
+  const PushOutcome out = world.execute(translate(-0.05 * Eigen::Vector2d(1.0, 1.0), d, 0.10));
+  EXPECT_EQ(out.status, PushStatus::kBlocked) << out.detail;
+}
+
 TEST(Physics, PushingAStaticObjectIsBlockedAndNothingMoves) {
   Scene scene = boxScene();
   scene.objects[0].is_static = true;

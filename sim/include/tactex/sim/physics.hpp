@@ -38,9 +38,9 @@ struct PushOutcome {
   std::string detail;                          // e.g. which object tipped
   std::vector<GripperWaypoint> gripper_path;  // where the gripper went while pushing
   std::vector<Isometry3> poses_before, poses_after;
-  double simulated_seconds = 0.0;
-  double wall_seconds = 0.0;
-  long steps = 0;
+  double simulated_seconds = 0.0;  // of the run that counts (the last, when a push is re-run)
+  double wall_seconds = 0.0;       // all of it: building the models and any re-run
+  long steps = 0;                  // of the run that counts
 };
 
 class PhysicsWorld {
