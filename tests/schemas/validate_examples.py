@@ -106,34 +106,32 @@ def check_rejected(validator, path, results):
         results.ok(path, "rejected as expected (" + error + ")")
 
 
-def check_scenes(source, results):
-    validator = load_schema(os.path.join(source, "schemas", "tactex-scene-1.schema.json"), results)
-    good = sorted(glob.glob(os.path.join(source, "configs", "scenes", "*.yaml")) +
-                  glob.glob(os.path.join(source, "tests", "fixtures", "scenes", "good", "*.yaml")))
-    bad = sorted(glob.glob(os.path.join(source, "tests", "fixtures", "scenes", "schema_bad", "*.yaml")))
+def check_examples(source, schema, good_globs, bad_glob, what, results):
+    """Every file matching good_globs (paths relative to source) validates against schema; every
+    file matching bad_glob is rejected; finding no good example is itself a failure."""
+    validator = load_schema(os.path.join(source, "schemas", schema), results)
+    good = sorted(sum((glob.glob(os.path.join(source, g)) for g in good_globs), []))
+    bad = sorted(glob.glob(os.path.join(source, bad_glob)))
     if not good:
-        results.fail("scene examples", "no configs/scenes/*.yaml or tests/fixtures/scenes/good/*.yaml found")
+        results.fail(what + " examples", "no " + " or ".join(good_globs) + " found")
     if validator is None:
         return
     for path in good:
         check_valid(validator, path, results)
     for path in bad:
         check_rejected(validator, path, results)
+
+
+def check_scenes(source, results):
+    check_examples(source, "tactex-scene-1.schema.json",
+                   ["configs/scenes/*.yaml", "tests/fixtures/scenes/good/*.yaml"],
+                   "tests/fixtures/scenes/schema_bad/*.yaml", "scene", results)
 
 
 def check_actions(source, results):
-    validator = load_schema(os.path.join(source, "schemas", "tactex-actions-1.schema.json"), results)
-    folder = os.path.join(source, "tests", "fixtures", "actions")
-    good = sorted(glob.glob(os.path.join(folder, "good", "*.yaml")))
-    bad = sorted(glob.glob(os.path.join(folder, "schema_bad", "*.yaml")))
-    if not good:
-        results.fail("actions examples", "no tests/fixtures/actions/good/*.yaml found")
-    if validator is None:
-        return
-    for path in good:
-        check_valid(validator, path, results)
-    for path in bad:
-        check_rejected(validator, path, results)
+    check_examples(source, "tactex-actions-1.schema.json",
+                   ["configs/actions/*.yaml", "tests/fixtures/actions/good/*.yaml"],
+                   "tests/fixtures/actions/schema_bad/*.yaml", "actions", results)
 
 
 def minimal_capture():
