@@ -27,6 +27,7 @@ include(TactexTargets)
 # Layers, bottom up; each folder is one library and uses only the layers listed before it.
 add_subdirectory(models)
 add_subdirectory(sim)
+add_subdirectory(perception)
 add_subdirectory(apps)
 
 if(TACTEX_BUILD_TESTS)

@@ -36,6 +36,7 @@ endfunction()
 
 tactex_module_tests(models LIBS tactex::models)
 tactex_module_tests(sim LIBS tactex::sim)
+tactex_module_tests(perception LIBS tactex::perception tactex::sim)  # sim only makes test data
 tactex_module_tests(apps LIBS tactex::models)
 target_compile_definitions(tactex_apps_tests PRIVATE TACTEX_BINARY="$<TARGET_FILE:tactex>")
 add_dependencies(tactex_apps_tests tactex)

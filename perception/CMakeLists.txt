@@ -1,0 +1,6 @@
+# tactex::perception — what the camera's frames say: reliable pixels, the support plane, objects.
+# Works on any capture, simulated or real: it uses tactex::models (and solvers) only, never sim.
+file(GLOB PERCEPTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+tactex_library(perception
+  SOURCES ${PERCEPTION_SOURCES}
+  PUBLIC_DEPS tactex::models)
