@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -12,6 +13,7 @@ namespace tactex::perception {
 std::string PlaneFitSettings::validate() const {
   if (!(inlier_threshold > 0.0)) return "inlier_threshold must be positive";
   if (iterations < 1) return "iterations must be >= 1";
+  if (!(confidence > 0.0 && confidence < 1.0)) return "confidence must be in (0, 1)";
   if (stride < 1) return "stride must be >= 1";
   if (!(min_inlier_fraction > 0.0 && min_inlier_fraction <= 1.0)) return "min_inlier_fraction must be in (0, 1]";
   if (refinements < 0) return "refinements must be >= 0";
@@ -85,7 +87,10 @@ PlaneFitResult fitSupportPlane(const OrganizedCloud& cloud, const PlaneFitSettin
   std::uniform_int_distribution<size_t> pick(0, sample.size() - 1);
   Plane best;
   size_t best_count = 0;
-  for (int it = 0; it < settings.iterations; ++it, ++result.iterations) {
+  // Adaptive stopping (Fischler and Bolles 1981): with inlier ratio w, a sample of three is all
+  // inliers with probability w^3; after N = log(1 - confidence) / log(1 - w^3) samples, one was.
+  int needed = settings.iterations;
+  for (int it = 0; it < std::min(needed, settings.iterations); ++it, ++result.iterations) {
     Plane hypothesis;
     if (!planeThrough(sample[pick(rng)], sample[pick(rng)], sample[pick(rng)], hypothesis)) continue;
     size_t count = 0;
@@ -93,6 +98,10 @@ PlaneFitResult fitSupportPlane(const OrganizedCloud& cloud, const PlaneFitSettin
     if (count > best_count) {
       best_count = count;
       best = hypothesis;
+      const double w = static_cast<double>(count) / static_cast<double>(sample.size());
+      const double all_inliers = w * w * w;
+      if (all_inliers >= 1.0 - 1e-12) needed = it + 1;
+      else needed = static_cast<int>(std::ceil(std::log(1.0 - settings.confidence) / std::log(1.0 - all_inliers)));
     }
   }
   if (static_cast<double>(best_count) < settings.min_inlier_fraction * static_cast<double>(sample.size()) || best_count < 3) {

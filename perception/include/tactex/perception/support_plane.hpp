@@ -19,7 +19,8 @@ struct Plane {
 
 struct PlaneFitSettings {
   double inlier_threshold = 0.01;  // m, thesis Eq. (B.8): |distance| <= epsilon
-  int iterations = 200;            // RANSAC hypotheses
+  int iterations = 200;            // RANSAC hypotheses at most
+  double confidence = 0.999;       // stop once a better plane would have been drawn with this probability
   int stride = 2;                  // use every stride-th pixel in u and v while hypothesising
   double min_inlier_fraction = 0.1;  // of the valid points, for a plane to count
   int refinements = 2;             // least-squares refits on the inliers
