@@ -1,9 +1,11 @@
 // Perception on one 640 x 480 state of the default scene (simulated Kinect), single thread:
-// the noisy-pixel filter over 10 frames, and support plane + candidates on the filtered frame.
+// the noisy-pixel filter over 10 frames, and support plane + candidates + initial push on the
+// filtered frame (from the back-projection on).
 //
 //   build/benchmarks/tactex_bench_perception
 
 #include <tactex/perception/candidates.hpp>
+#include <tactex/perception/initial_push.hpp>
 #include <tactex/perception/noisy_pixels.hpp>
 #include <tactex/sim/rgbd_sensor.hpp>
 #include <tactex_test/fixtures.hpp>
@@ -42,7 +44,7 @@ void BM_NoisyPixelFilter10Frames(benchmark::State& bench) {
   }
 }
 
-void BM_PlaneAndCandidates(benchmark::State& bench) {
+void BM_PlaneCandidatesInitialPush(benchmark::State& bench) {
   const State& s = state10();
   const perception::DepthStatistics stats = perception::filterNoisyPixels(s.pointers);
   const RgbdFrame mean = perception::reliableMeanFrame(stats, s.frames[0]);
@@ -50,9 +52,12 @@ void BM_PlaneAndCandidates(benchmark::State& bench) {
   for (auto _ : bench) {
     const OrganizedCloud cloud = toCameraCloud(mean, s.scene.camera);
     const perception::PlaneFitResult plane = perception::fitSupportPlane(cloud);
-    const perception::CandidateResult found = perception::findCandidates(cloud, plane.plane);
+    perception::CandidateResult found = perception::findCandidates(cloud, plane.plane);
+    perception::markReachable(found, s.scene.camera.T_world_camera, s.scene.robot);
+    const perception::InitialPushResult push =
+        perception::initialPush(cloud, plane.plane, found, s.scene.camera.T_world_camera);
     candidates = found.candidates.size();
-    benchmark::DoNotOptimize(found.labels.data());
+    benchmark::DoNotOptimize(push.action.contact.data());
   }
   bench.counters["candidates"] = static_cast<double>(candidates);
 }
@@ -60,7 +65,7 @@ void BM_PlaneAndCandidates(benchmark::State& bench) {
 double minimum(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 BENCHMARK(BM_NoisyPixelFilter10Frames)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minimum);
-BENCHMARK(BM_PlaneAndCandidates)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_PlaneCandidatesInitialPush)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minimum);
 
 }  // namespace
 
