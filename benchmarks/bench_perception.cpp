@@ -52,7 +52,7 @@ void BM_PlaneCandidatesInitialPush(benchmark::State& bench) {
   for (auto _ : bench) {
     const OrganizedCloud cloud = toCameraCloud(mean, s.scene.camera);
     const perception::PlaneFitResult plane = perception::fitSupportPlane(cloud);
-    perception::CandidateResult found = perception::findCandidates(cloud, plane.plane);
+    perception::CandidateResult found = perception::findCandidates(cloud, plane.plane, {}, nullptr, &plane.inliers);
     perception::markReachable(found, s.scene.camera.T_world_camera, s.scene.robot);
     const perception::InitialPushResult push =
         perception::initialPush(cloud, plane.plane, found, s.scene.camera.T_world_camera);

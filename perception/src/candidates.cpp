@@ -26,16 +26,44 @@ Isometry3 planeFrame(const Plane& plane) {
   return T;
 }
 
+namespace {
+
+/// True when p lies inside (or on) the counter-clockwise convex polygon.
+bool insideConvex(const Polygon2& polygon, const Vec2& p) {
+  if (polygon.size() < 3) return false;
+  for (size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2 a = polygon[k], b = polygon[(k + 1) % polygon.size()];
+    const Vec2 e = b - a, q = p - a;
+    if (e.x() * q.y() - e.y() * q.x() < 0.0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 CandidateResult findCandidates(const OrganizedCloud& cloud, const Plane& plane, const CandidateSettings& settings,
-                               const std::vector<std::uint8_t>* use) {
+                               const std::vector<std::uint8_t>* use, const std::vector<std::uint8_t>* inliers) {
   if (const std::string problem = settings.validate(); !problem.empty())
     throw std::invalid_argument("CandidateSettings: " + problem);
-  if (use && use->size() != cloud.points.size()) throw std::invalid_argument("findCandidates: mask size differs");
+  if ((use && use->size() != cloud.points.size()) || (inliers && inliers->size() != cloud.points.size()))
+    throw std::invalid_argument("findCandidates: mask size differs");
   const auto t0 = std::chrono::steady_clock::now();
   CandidateResult result;
   result.T_cloud_plane = planeFrame(plane);
   const size_t n = cloud.points.size();
   result.labels.assign(n, -1);
+
+  const Isometry3 T_plane_cloud = result.T_cloud_plane.inverse();
+  const bool clip = settings.within_support && inliers != nullptr;
+  if (clip) {  // the support's outline from every 4th inlier pixel in u and v is plenty for a hull
+    std::vector<Vec2> support;
+    for (int v = 0; v < cloud.height; v += 4)
+      for (int u = 0; u < cloud.width; u += 4) {
+        const size_t i = static_cast<size_t>(v) * cloud.width + u;
+        if ((*inliers)[i]) support.push_back((T_plane_cloud * cloud.points[i].cast<double>()).head<2>());
+      }
+    result.support = convexHull(std::move(support));
+  }
 
   // Points standing on the plane: above min_height, below max_height (the normal points to the camera,
   // so "above" is the camera's side).
@@ -75,12 +103,19 @@ CandidateResult findCandidates(const OrganizedCloud& cloud, const Plane& plane, 
     }
   }
 
+  // Keep clusters big enough and, with within_support, standing over the support: the centroid's
+  // foot inside the hull of the plane's inliers (a wall behind a table stands beyond it).
+  auto overSupport = [&](const std::vector<size_t>& c) {
+    if (!clip) return true;
+    Vec3 mean = Vec3::Zero();
+    for (size_t i : c) mean += cloud.points[i].cast<double>();
+    return insideConvex(result.support, (T_plane_cloud * (mean / static_cast<double>(c.size()))).head<2>());
+  };
   std::vector<std::vector<size_t>*> kept;
   for (auto& c : clusters)
-    if (static_cast<int>(c.size()) >= settings.min_points) kept.push_back(&c);
+    if (static_cast<int>(c.size()) >= settings.min_points && overSupport(c)) kept.push_back(&c);
   std::stable_sort(kept.begin(), kept.end(), [](const auto* a, const auto* b) { return a->size() > b->size(); });
 
-  const Isometry3 T_plane_cloud = result.T_cloud_plane.inverse();
   for (size_t k = 0; k < kept.size(); ++k) {
     Candidate c;
     c.id = "c" + std::to_string(k);

@@ -34,7 +34,7 @@ Perceived perceive(const Scene& scene, std::uint64_t seed) {
   p.frame = frames[0];
   p.plane = fitSupportPlane(cloud);
   if (p.plane.status != PlaneFitStatus::kOk) return p;
-  p.candidates = findCandidates(cloud, p.plane.plane);
+  p.candidates = findCandidates(cloud, p.plane.plane, {}, nullptr, &p.plane.inliers);
   markReachable(p.candidates, scene.camera.T_world_camera, scene.robot);
   return p;
 }

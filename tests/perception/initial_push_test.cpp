@@ -66,7 +66,7 @@ TEST(InitialPush, OnTheDefaultSceneThePushLandsOnASideFaceAndPushesIntoTheObject
   const OrganizedCloud cloud = toCameraCloud(reliableMeanFrame(filterNoisyPixels(pointers), frames[0]), scene.camera);
   const PlaneFitResult plane = fitSupportPlane(cloud);
   ASSERT_EQ(plane.status, PlaneFitStatus::kOk);
-  CandidateResult candidates = findCandidates(cloud, plane.plane);
+  CandidateResult candidates = findCandidates(cloud, plane.plane, {}, nullptr, &plane.inliers);
   markReachable(candidates, scene.camera.T_world_camera, scene.robot);
   const InitialPushResult push = initialPush(cloud, plane.plane, candidates, scene.camera.T_world_camera);
   ASSERT_EQ(push.status, InitialPushStatus::kOk);

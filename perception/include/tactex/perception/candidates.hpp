@@ -18,6 +18,8 @@ struct CandidateSettings {
   double max_height = 0.6;         // m above the plane: higher points are not objects on it
   double neighbour_distance = 0.015;  // m: 4-neighbour pixels closer than this in 3D are connected
   int min_points = 80;             // smaller clusters are noise
+  bool within_support = true;      // keep only clusters over the support: centroid's foot inside the
+                                   // convex hull of the plane's inliers (drops walls behind a table)
 
   std::string validate() const;  // "" when usable
 };
@@ -41,11 +43,15 @@ struct CandidateResult {
   std::vector<Candidate> candidates;
   std::vector<int> labels;         // per cloud point: candidate index, or -1
   Isometry3 T_cloud_plane = Isometry3::Identity();
+  Polygon2 support;                // convex hull of the plane's inliers (plane frame), when given
   double seconds = 0.0;
 };
 
+/// `inliers` (per cloud point, e.g. PlaneFitResult::inliers) outline the support for
+/// within_support; without them every point above the plane counts.
 CandidateResult findCandidates(const OrganizedCloud& cloud, const Plane& plane, const CandidateSettings& settings = {},
-                               const std::vector<std::uint8_t>* use = nullptr);
+                               const std::vector<std::uint8_t>* use = nullptr,
+                               const std::vector<std::uint8_t>* inliers = nullptr);
 
 /// Thesis Sec. 2.1: candidates the robot cannot reach are listed but ignored. A candidate is
 /// reachable when its centroid's distance from the robot base, on the plane, is within
