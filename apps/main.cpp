@@ -1,6 +1,7 @@
 // tactex — command-line entry point. Each subcommand fills the same settings structs that YAML does.
 
 #include "capture_job.hpp"
+#include "import_job.hpp"
 
 #include <tactex/models/action_io.hpp>
 #include <tactex/models/error.hpp>
@@ -61,6 +62,16 @@ int main(int argc, char** argv) {
       "demo", "Push the embedded default scene (configs/scenes/tabletop.yaml) with configs/actions/tabletop_demo.yaml");
   addCaptureOptions(demo_cmd, demo, false);
 
+  auto* import_cmd = app.add_subcommand("import", "Turn real recordings into a capture folder");
+  import_cmd->require_subcommand(1);
+  std::vector<std::string> pcd_files;
+  tactex::ImportOptions import_options;
+  auto* pcd_cmd = import_cmd->add_subcommand("pcd", "Organized PCL clouds (.pcd, XYZ / XYZRGB(A), camera frame)");
+  pcd_cmd->add_option("files", pcd_files, "The .pcd files, in order")->required();
+  pcd_cmd->add_option("--out", import_options.out, "Output capture folder (replaced when complete)")->required();
+  pcd_cmd->add_flag("--same-state", import_options.same_state,
+                    "The files are frames of one static scene state (default: one state per file)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,6 +92,11 @@ int main(int argc, char** argv) {
       auto actions = tactex::parseActions(tactex::embeddedDemoActions(), name);
       tactex::checkActions(actions, scene, name);
       printSummary(demo.out, tactex::runCapture(scene, std::move(actions), demo));
+    } else if (*pcd_cmd) {
+      const tactex::ImportSummary s = tactex::importPcd(pcd_files, import_options);
+      std::cout << "wrote " << s.frames << " frame(s) of " << s.states << " state(s) to " << import_options.out
+                << " (intrinsics estimated from the points: fx " << s.fx << ", fy " << s.fy << ", cx " << s.cx
+                << ", cy " << s.cy << ")\n";
     }
   } catch (const tactex::InputError& e) {
     std::cerr << "tactex: error: " << e.what() << "\n";

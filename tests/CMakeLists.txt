@@ -38,8 +38,10 @@ tactex_module_tests(models LIBS tactex::models)
 tactex_module_tests(sim LIBS tactex::sim)
 tactex_module_tests(perception LIBS tactex::perception tactex::sim)  # sim only makes test data
 tactex_module_tests(apps LIBS tactex::models)
-target_compile_definitions(tactex_apps_tests PRIVATE TACTEX_BINARY="$<TARGET_FILE:tactex>")
-add_dependencies(tactex_apps_tests tactex)
+foreach(target tactex_apps_tests tactex_apps_data_tests)
+  target_compile_definitions(${target} PRIVATE TACTEX_BINARY="$<TARGET_FILE:tactex>")
+  add_dependencies(${target} tactex)
+endforeach()
 
 # Schema checks run the reference JSON-Schema validator (Debian's python3-jsonschema).
 add_test(NAME schemas.validate_examples

@@ -1,3 +1,4 @@
+#include <tactex/models/error.hpp>
 #include <tactex/models/point_cloud.hpp>
 #include <tactex/models/rgbd_frame.hpp>
 
@@ -48,6 +49,62 @@ OrganizedCloud backProject(const RgbdFrame& frame, const PinholeCamera& camera, 
 }
 
 }  // namespace
+
+Intrinsics intrinsicsOf(const OrganizedCloud& cloud, const std::string& source) {
+  if (cloud.height < 2 || cloud.width < 2) throw InputError(source, "the cloud is not organized (height 1): no image to take intrinsics from");
+  // Two independent 2-parameter least-squares fits: [x/z 1] [fx cx]^T = u, [y/z 1] [fy cy]^T = v.
+  Eigen::Matrix2d Au = Eigen::Matrix2d::Zero(), Av = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
+  size_t n = 0;
+  for (int v = 0; v < cloud.height; ++v)
+    for (int u = 0; u < cloud.width; ++u) {
+      const Eigen::Vector3f& p = cloud.at(u, v);
+      if (!p.allFinite() || !(p.z() > 0.0f)) continue;
+      const Eigen::Vector2d a(p.x() / p.z(), 1.0), b(p.y() / p.z(), 1.0);
+      Au += a * a.transpose();
+      bu += a * u;
+      Av += b * b.transpose();
+      bv += b * v;
+      ++n;
+    }
+  if (n < 100) throw InputError(source, "fewer than 100 finite points: cannot estimate the camera's intrinsics");
+  const Eigen::Vector2d xu = Au.ldlt().solve(bu), xv = Av.ldlt().solve(bv);
+  Intrinsics K;
+  K.width = cloud.width;
+  K.height = cloud.height;
+  K.fx = xu(0);
+  K.cx = xu(1);
+  K.fy = xv(0);
+  K.cy = xv(1);
+  double sq = 0.0;
+  for (int v = 0; v < cloud.height; ++v)
+    for (int u = 0; u < cloud.width; ++u) {
+      const Eigen::Vector3f& p = cloud.at(u, v);
+      if (!p.allFinite() || !(p.z() > 0.0f)) continue;
+      const double du = K.fx * p.x() / p.z() + K.cx - u, dv = K.fy * p.y() / p.z() + K.cy - v;
+      sq += du * du + dv * dv;
+    }
+  const double rms = std::sqrt(sq / static_cast<double>(n));
+  if (!(rms <= 0.5) || !K.validate().empty())
+    throw InputError(source, "the points are not a pinhole projection of their pixels (RMS " + std::to_string(rms) + " px)");
+  return K;
+}
+
+RgbdFrame frameOf(const OrganizedCloud& cloud) {
+  RgbdFrame frame;
+  frame.depth = Image<float>(cloud.width, cloud.height, 0.0f);
+  frame.status = Image<DepthStatus>(cloud.width, cloud.height, DepthStatus::kNoMeasurement);
+  for (size_t i = 0; i < cloud.points.size(); ++i)
+    if (cloud.points[i].allFinite() && cloud.points[i].z() > 0.0f) {
+      frame.depth.data[i] = cloud.points[i].z();
+      frame.status.data[i] = DepthStatus::kValid;
+    }
+  if (cloud.colors.size() == cloud.points.size()) {
+    frame.color = Image<Rgb8>(cloud.width, cloud.height);
+    frame.color.data = cloud.colors;
+  }
+  return frame;
+}
 
 OrganizedCloud toCameraCloud(const RgbdFrame& frame, const PinholeCamera& camera) {
   return backProject(frame, camera, false);

@@ -1,6 +1,8 @@
 // The `tactex` command as a user meets it: help, rendering, and bad input (one-line error naming the
 // file, non-zero exit, nothing half-written).
 
+#include "run_tactex.hpp"
+
 #include <tactex/models/capture.hpp>
 #include <tactex_test/fixtures.hpp>
 
@@ -18,24 +20,6 @@ namespace fs = std::filesystem;
 
 namespace tactex {
 namespace {
-
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult tactex(const std::string& args) {
-  const std::string command = std::string(TACTEX_BINARY) + " " + args + " 2>&1";
-  CommandResult run;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer{};
-  size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

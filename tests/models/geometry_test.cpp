@@ -205,3 +205,39 @@ TEST(Mesh, MassPropertiesOfABoxAndAnOffsetCylinder) {
 
 }  // namespace
 }  // namespace tactex
+
+#include <tactex/models/error.hpp>
+
+namespace tactex {
+namespace {
+
+TEST(PointCloud, IntrinsicsOfAnOrganizedCloudAndItsFrame) {
+  PinholeCamera camera;
+  camera.K = Intrinsics{64, 48, 50.0, 52.0, 31.0, 24.5};
+  RgbdFrame frame;
+  frame.depth = Image<float>(64, 48, 0.0f);
+  frame.status = Image<DepthStatus>(64, 48, DepthStatus::kValid);
+  for (int v = 0; v < 48; ++v)
+    for (int u = 0; u < 64; ++u) frame.depth(u, v) = 1.0f + 0.01f * static_cast<float>(u % 7);
+  frame.status(3, 3) = DepthStatus::kShadow;
+  const OrganizedCloud cloud = toCameraCloud(frame, camera);
+  const Intrinsics K = intrinsicsOf(cloud, "synthetic");
+  EXPECT_NEAR(K.fx, 50.0, 1e-3);
+  EXPECT_NEAR(K.fy, 52.0, 1e-3);
+  EXPECT_NEAR(K.cx, 31.0, 1e-3);
+  EXPECT_NEAR(K.cy, 24.5, 1e-3);
+  const RgbdFrame back = frameOf(cloud);
+  EXPECT_EQ(back.validCount(), 64u * 48u - 1u);
+  EXPECT_NEAR(back.depth(10, 10), frame.depth(10, 10), 1e-6);
+  OrganizedCloud line = cloud;
+  line.width = 64 * 48;
+  line.height = 1;
+  EXPECT_THROW(intrinsicsOf(line, "line"), InputError);
+  OrganizedCloud scrambled = cloud;
+  std::swap(scrambled.points[100], scrambled.points[2000]);
+  for (size_t i = 0; i < 400; ++i) std::swap(scrambled.points[i], scrambled.points[scrambled.points.size() - 1 - i]);
+  EXPECT_THROW(intrinsicsOf(scrambled, "scrambled"), InputError);
+}
+
+}  // namespace
+}  // namespace tactex
