@@ -24,4 +24,9 @@ struct ImportSummary {
 /// 0.5 px), depth from z, colour when present. No T_world_camera (unknown for real data).
 ImportSummary importPcd(const std::vector<std::string>& files, const ImportOptions& options);
 
+/// A PCL grabber recording in `folder`: for each STEM_depth.tiff (16-bit depth, sorted by name) its
+/// STEM_rgb.tiff and STEM.xml (<depth> focal_length_x/y, principal_point_x/y,
+/// z_multiplication_factor). All frames must share the intrinsics. No T_world_camera.
+ImportSummary importTiff(const std::string& folder, const ImportOptions& options);
+
 }  // namespace tactex

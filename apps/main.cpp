@@ -72,6 +72,13 @@ int main(int argc, char** argv) {
   pcd_cmd->add_flag("--same-state", import_options.same_state,
                     "The files are frames of one static scene state (default: one state per file)");
 
+  std::string tiff_folder;
+  auto* tiff_cmd = import_cmd->add_subcommand("tiff", "A PCL grabber recording: *_depth.tiff, *_rgb.tiff, *.xml intrinsics");
+  tiff_cmd->add_option("folder", tiff_folder, "The recording's folder")->required();
+  tiff_cmd->add_option("--out", import_options.out, "Output capture folder (replaced when complete)")->required();
+  tiff_cmd->add_flag("--same-state", import_options.same_state,
+                     "The frames show one static scene state (default: one state per frame)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -92,10 +99,11 @@ int main(int argc, char** argv) {
       auto actions = tactex::parseActions(tactex::embeddedDemoActions(), name);
       tactex::checkActions(actions, scene, name);
       printSummary(demo.out, tactex::runCapture(scene, std::move(actions), demo));
-    } else if (*pcd_cmd) {
-      const tactex::ImportSummary s = tactex::importPcd(pcd_files, import_options);
+    } else if (*pcd_cmd || *tiff_cmd) {
+      const tactex::ImportSummary s = *pcd_cmd ? tactex::importPcd(pcd_files, import_options)
+                                               : tactex::importTiff(tiff_folder, import_options);
       std::cout << "wrote " << s.frames << " frame(s) of " << s.states << " state(s) to " << import_options.out
-                << " (intrinsics estimated from the points: fx " << s.fx << ", fy " << s.fy << ", cx " << s.cx
+                << " (intrinsics: fx " << s.fx << ", fy " << s.fy << ", cx " << s.cx
                 << ", cy " << s.cy << ")\n";
     }
   } catch (const tactex::InputError& e) {

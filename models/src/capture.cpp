@@ -59,7 +59,7 @@ RgbdFrame loadFrame(const Capture& capture, size_t i) {
   frame.time = info.time;
 
   const std::string depth_path = resolve(capture, info.depth);
-  const Image<std::uint16_t> raw = readPng16(depth_path);
+  const Image<std::uint16_t> raw = readImage16(depth_path);
   checkSize(raw, K, depth_path);
   frame.depth = Image<float>(raw.width, raw.height, 0.0f);
   frame.status = Image<DepthStatus>(raw.width, raw.height, DepthStatus::kNoMeasurement);
@@ -71,12 +71,12 @@ RgbdFrame loadFrame(const Capture& capture, size_t i) {
 
   if (!info.color.empty()) {
     const std::string path = resolve(capture, info.color);
-    frame.color = readPngRgb(path);
+    frame.color = readImageRgb(path);
     checkSize(frame.color, K, path);
   }
   if (!info.mask.empty()) {
     const std::string path = resolve(capture, info.mask);
-    frame.instance = readPng16(path);
+    frame.instance = readImage16(path);
     checkSize(frame.instance, K, path);
   }
   return frame;

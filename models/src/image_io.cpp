@@ -76,7 +76,7 @@ void writePngRgb(const Image<Rgb8>& image, const std::string& path) {
   writeMat(bgr, path);
 }
 
-Image<std::uint16_t> readPng16(const std::string& path) {
+Image<std::uint16_t> readImage16(const std::string& path) {
   const cv::Mat mat = readMat(path);
   if (mat.depth() != CV_16U || mat.channels() != 1)
     throw InputError(path, "expected a 16-bit single-channel PNG, found " + std::to_string(mat.channels()) +
@@ -88,7 +88,7 @@ Image<std::uint16_t> readPng16(const std::string& path) {
   return image;
 }
 
-Image<Rgb8> readPngRgb(const std::string& path) {
+Image<Rgb8> readImageRgb(const std::string& path) {
   cv::Mat mat = readMat(path);
   if (mat.depth() != CV_8U || (mat.channels() != 3 && mat.channels() != 1 && mat.channels() != 4))
     throw InputError(path, "expected an 8-bit colour PNG, found " + std::to_string(mat.channels()) +

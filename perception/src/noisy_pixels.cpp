@@ -1,5 +1,6 @@
 #include <tactex/perception/noisy_pixels.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -8,6 +9,7 @@ namespace tactex::perception {
 std::string NoisyPixelSettings::validate() const {
   if (!(eps_std > 0.0)) return "eps_std must be positive";
   if (!(max_missing_fraction >= 0.0 && max_missing_fraction < 1.0)) return "max_missing_fraction must be in [0, 1)";
+  if (!(max_drift > 0.0)) return "max_drift must be positive";
   return "";
 }
 
@@ -16,6 +18,7 @@ const char* toString(NoisyPixelStatus status) {
     case NoisyPixelStatus::kOk: return "ok";
     case NoisyPixelStatus::kSingleFrame: return "single_frame";
     case NoisyPixelStatus::kNoValidPixels: return "no_valid_pixels";
+    case NoisyPixelStatus::kMoved: return "moved";
   }
   return "?";
 }
@@ -71,8 +74,24 @@ DepthStatistics filterNoisyPixels(const std::vector<const RgbdFrame*>& frames, c
       ++s.reliable_count;
     }
   }
+  // Motion against noise: noise leaves the median depth change at zero; a moved camera or scene shifts
+  // the depth of most pixels the same way.
+  if (s.frames > 1) {
+    const RgbdFrame& first = *frames.front();
+    const RgbdFrame& last = *frames.back();
+    std::vector<float> change;  // every 7th pixel is plenty for a median
+    change.reserve(n_pixels / 7 + 1);
+    for (size_t i = 0; i < n_pixels; i += 7)
+      if (first.status.data[i] == DepthStatus::kValid && last.status.data[i] == DepthStatus::kValid)
+        change.push_back(last.depth.data[i] - first.depth.data[i]);
+    if (!change.empty()) {
+      std::nth_element(change.begin(), change.begin() + static_cast<std::ptrdiff_t>(change.size() / 2), change.end());
+      s.median_drift = change[change.size() / 2];
+    }
+  }
   if (!any_valid) s.status = NoisyPixelStatus::kNoValidPixels;
   else if (s.frames == 1) s.status = NoisyPixelStatus::kSingleFrame;
+  else if (std::abs(s.median_drift) > settings.max_drift) s.status = NoisyPixelStatus::kMoved;
   return s;
 }
 

@@ -30,7 +30,9 @@ TEST(NoisyPixels, MeanAndUnbiasedVarianceAndTheThreeKindsOfPixel) {
   const float values[4] = {1.0f, 1.01f, 1.02f, 1.03f};  // pixel 1: mean 1.015, var = 0.01^2 * 5/3
   for (int k = 0; k < 4; ++k) frames[k].depth(1, 0) = values[k];
   frames[0].status(2, 0) = frames[1].status(2, 0) = DepthStatus::kShadow;  // pixel 2: missing twice
-  const DepthStatistics s = filterNoisyPixels(pointers(frames));
+  NoisyPixelSettings settings;
+  settings.max_drift = 1.0;  // three pixels, one of them drifting: not about motion here
+  const DepthStatistics s = filterNoisyPixels(pointers(frames), settings);
   EXPECT_EQ(s.status, NoisyPixelStatus::kOk);
   EXPECT_FLOAT_EQ(s.mean(0, 0), 1.0f);
   EXPECT_FLOAT_EQ(s.stddev(0, 0), 0.0f);
@@ -90,6 +92,24 @@ TEST(NoisyPixels, OnTheSimulatedSensorTheNoisyPixelsAreAtDepthEdges) {
   ASSERT_GT(noisy, 500u);
   EXPECT_GE(static_cast<double>(noisy_at_edges) / static_cast<double>(noisy), 0.95) << noisy_at_edges << " of " << noisy;
   EXPECT_GT(s.reliable_count, frames[0].depth.size() / 2);
+}
+
+}  // namespace
+}  // namespace tactex::perception
+
+namespace tactex::perception {
+namespace {
+
+TEST(NoisyPixels, ACoherentDepthChangeIsMotionNotNoise) {
+  std::vector<RgbdFrame> frames = {flatFrame(8, 8, 1.0f), flatFrame(8, 8, 1.0f), flatFrame(8, 8, 1.01f)};
+  const DepthStatistics moved = filterNoisyPixels(pointers(frames));
+  EXPECT_EQ(moved.status, NoisyPixelStatus::kMoved);
+  EXPECT_NEAR(moved.median_drift, 0.01, 1e-6);
+  frames[2] = flatFrame(8, 8, 1.0f);
+  frames[2].depth(3, 3) = 1.2f;  // one flickering pixel: noise
+  const DepthStatistics still = filterNoisyPixels(pointers(frames));
+  EXPECT_EQ(still.status, NoisyPixelStatus::kOk);
+  EXPECT_EQ(still.noisy_count, 1u);
 }
 
 }  // namespace

@@ -13,10 +13,11 @@ namespace tactex {
 void writePng16(const Image<std::uint16_t>& image, const std::string& path);
 void writePngRgb(const Image<Rgb8>& image, const std::string& path);
 
-/// Throw InputError "PATH: problem" when the file is missing or not a PNG of that kind: a 16-bit
-/// single-channel image, an 8-bit 3-channel (or 8-bit grey, expanded) image respectively.
-Image<std::uint16_t> readPng16(const std::string& path);
-Image<Rgb8> readPngRgb(const std::string& path);
+/// Read any format OpenCV reads (PNG, TIFF, ...). Throw InputError "PATH: problem" when the file is
+/// missing or not an image of that kind: a 16-bit single-channel image, an 8-bit 3-channel (or
+/// 8-bit grey / 4-channel, converted) image respectively.
+Image<std::uint16_t> readImage16(const std::string& path);
+Image<Rgb8> readImageRgb(const std::string& path);
 
 /// Renames a finished temporary file or folder onto `path` (atomic on one filesystem).
 void atomicRename(const std::string& from, const std::string& path);

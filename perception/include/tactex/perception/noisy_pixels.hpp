@@ -14,6 +14,8 @@ namespace tactex::perception {
 struct NoisyPixelSettings {
   double eps_std = 0.005;              // m: a standard deviation above this is noise (thesis Fig. 5.13)
   double max_missing_fraction = 0.25;  // a pixel missing in more of the frames is unreliable
+  double max_drift = 0.003;            // m: a larger median depth change, first to last frame, means
+                                       // the camera or the scene moved (noise has zero median)
 
   std::string validate() const;  // "" when usable
 };
@@ -22,6 +24,7 @@ enum class NoisyPixelStatus {
   kOk,
   kSingleFrame,     // one frame: no variance; only missing pixels are unreliable
   kNoValidPixels,   // no frame has any valid depth
+  kMoved,           // the frames are not of one static view: the median depth change exceeds max_drift
 };
 const char* toString(NoisyPixelStatus status);
 
@@ -35,9 +38,12 @@ struct DepthStatistics {
   size_t reliable_count = 0;
   size_t noisy_count = 0;         // valid often enough, but std > eps_std
   size_t missing_count = 0;       // missing in too many frames
+  double median_drift = 0.0;      // m, median of (last - first frame) depth, every 7th pixel valid in both
 };
 
-/// Mean and spread of depth per pixel over the frames of one state. Throws std::invalid_argument
+/// Mean and spread of depth per pixel over the frames of one state. The filter assumes a static
+/// camera and scene; a coherent depth change (median over the image, not zero-mean noise at edges)
+/// is reported as kMoved, and the per-pixel statistics are then not about noise. Throws std::invalid_argument
 /// when there are no frames, frames differ in size, or there are more than 255 frames.
 DepthStatistics filterNoisyPixels(const std::vector<const RgbdFrame*>& frames, const NoisyPixelSettings& settings = {});
 
