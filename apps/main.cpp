@@ -2,6 +2,7 @@
 
 #include "capture_job.hpp"
 #include "import_job.hpp"
+#include "inspect_job.hpp"
 
 #include <tactex/models/action_io.hpp>
 #include <tactex/models/error.hpp>
@@ -79,6 +80,14 @@ int main(int argc, char** argv) {
   tiff_cmd->add_flag("--same-state", import_options.same_state,
                      "The frames show one static scene state (default: one state per frame)");
 
+  tactex::InspectOptions inspect;
+  auto* inspect_cmd = app.add_subcommand(
+      "inspect", "Scene perception on one state of a capture: reliable pixels, plane, candidates, initial push");
+  inspect_cmd->add_option("capture", inspect.capture, "Capture folder")->required();
+  inspect_cmd->add_option("--out", inspect.out, "Output folder (replaced when complete)")->required();
+  inspect_cmd->add_option("--state", inspect.state, "Scene state to inspect")->capture_default_str();
+  inspect_cmd->add_option("--scene", inspect.scene, "Scene file: robot reach and the true table, for scoring");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -105,6 +114,12 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << s.frames << " frame(s) of " << s.states << " state(s) to " << import_options.out
                 << " (intrinsics: fx " << s.fx << ", fy " << s.fy << ", cx " << s.cx
                 << ", cy " << s.cy << ")\n";
+    } else if (*inspect_cmd) {
+      const tactex::InspectSummary s = tactex::inspectCapture(inspect);
+      std::cout << "plane: " << s.plane_status << ", " << s.candidates << " candidate(s), initial push: " << s.push_status;
+      if (s.plane_angle_error_deg >= 0) std::cout << "; plane error " << s.plane_angle_error_deg << " deg";
+      if (s.plane_distance_error >= 0) std::cout << ", " << s.plane_distance_error * 1000 << " mm at the table corners";
+      std::cout << "\n  wrote " << inspect.out << "/ (inspect.json and pictures)\n";
     }
   } catch (const tactex::InputError& e) {
     std::cerr << "tactex: error: " << e.what() << "\n";

@@ -178,11 +178,6 @@ void writeTextFile(const std::string& text, const std::string& path) {
   atomicRename(tmp, path);
 }
 
-bool isEmptyFolder(const fs::path& p) {
-  std::error_code ec;
-  return fs::is_directory(p, ec) && fs::is_empty(p, ec) && !ec;
-}
-
 }  // namespace
 
 CaptureWriter::CaptureWriter(const std::string& folder, const Intrinsics& intrinsics,
@@ -324,32 +319,9 @@ void CaptureWriter::commit() {
 
   writeTextFile(captureYaml(capture_), (fs::path(staging_) / "capture.yaml").string());
 
-  const fs::path target(folder_);
-  std::error_code ec;
-  std::string aside;
-  if (fs::exists(fs::symlink_status(target, ec))) {
-    if (!fs::is_directory(fs::symlink_status(target, ec)))
-      throw InputError(folder_, "exists and is not a folder; refusing to replace it with a capture");
-    if (isEmptyFolder(target)) {
-      fs::remove(target, ec);
-    } else if (fs::is_regular_file(target / "capture.yaml", ec)) {
-      aside = temporarySibling(folder_);
-      fs::rename(target, aside, ec);
-      if (ec) throw InputError(folder_, "cannot move the earlier capture aside: " + ec.message());
-    } else {
-      throw InputError(folder_, "folder exists, has files and is not a capture (no capture.yaml); "
-                                "refusing to replace it");
-    }
-  }
-  try {
-    atomicRename(staging_, folder_);
-  } catch (...) {
-    if (!aside.empty()) fs::rename(aside, target, ec);  // put the earlier capture back
-    throw;
-  }
+  publishFolder(staging_, folder_, "capture.yaml", "capture");
   committed_ = true;
   capture_.root = folder_;
-  if (!aside.empty()) fs::remove_all(aside, ec);
 }
 
 }  // namespace tactex

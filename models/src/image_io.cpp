@@ -29,6 +29,34 @@ void atomicRename(const std::string& from, const std::string& path) {
   if (ec) throw InputError(path, "cannot move finished output into place: " + ec.message());
 }
 
+void publishFolder(const std::string& staging, const std::string& target_path, const std::string& marker,
+                   const std::string& what) {
+  const fs::path target(target_path);
+  std::error_code ec;
+  std::string aside;
+  if (fs::exists(fs::symlink_status(target, ec))) {
+    if (!fs::is_directory(fs::symlink_status(target, ec)))
+      throw InputError(target_path, "exists and is not a folder; refusing to replace it with a " + what);
+    if (fs::is_empty(target, ec)) {
+      fs::remove(target, ec);
+    } else if (fs::is_regular_file(target / marker, ec)) {
+      aside = temporarySibling(target_path);
+      fs::rename(target, aside, ec);
+      if (ec) throw InputError(target_path, "cannot move the earlier output aside: " + ec.message());
+    } else {
+      throw InputError(target_path, "folder exists, has files and is not a " + what + " (no " + marker +
+                                        "); refusing to replace it");
+    }
+  }
+  try {
+    atomicRename(staging, target_path);
+  } catch (...) {
+    if (!aside.empty()) fs::rename(aside, target, ec);  // put the earlier output back
+    throw;
+  }
+  if (!aside.empty()) fs::remove_all(aside, ec);
+}
+
 namespace {
 
 void writeMat(const cv::Mat& mat, const std::string& path) {

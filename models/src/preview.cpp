@@ -1,6 +1,8 @@
 #include <tactex/models/preview.hpp>
 
 #include <algorithm>
+
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -89,6 +91,44 @@ Image<Rgb8> contactSheet(const std::vector<Image<Rgb8>>& images, int columns, in
         out(x0 + u, y0 + v) = Rgb8{static_cast<std::uint8_t>(r / area), static_cast<std::uint8_t>(g / area),
                                    static_cast<std::uint8_t>(b / area)};
       }
+  }
+  return out;
+}
+
+void drawLine(Image<Rgb8>& image, const Eigen::Vector2d& a, const Eigen::Vector2d& b, Rgb8 color, int thickness,
+              bool arrow) {
+  const double length = (b - a).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(length * 2)));
+  const int r = std::max(0, thickness / 2);
+  auto dot = [&](const Eigen::Vector2d& p) {
+    for (int dv = -r; dv <= r; ++dv)
+      for (int du = -r; du <= r; ++du) {
+        const int u = static_cast<int>(std::lround(p.x())) + du, v = static_cast<int>(std::lround(p.y())) + dv;
+        if (image.contains(u, v)) image(u, v) = color;
+      }
+  };
+  for (int k = 0; k <= steps; ++k) dot(a + (b - a) * (static_cast<double>(k) / steps));
+  if (arrow && length > 1.0) {
+    const Eigen::Vector2d back = (a - b) / length * std::min(12.0, 0.4 * length);
+    for (double angle : {0.5, -0.5}) {
+      const Eigen::Vector2d wing = Eigen::Rotation2Dd(angle) * back;
+      drawLine(image, b, b + wing, color, thickness, false);
+    }
+  }
+}
+
+Image<Rgb8> histogramImage(const std::vector<size_t>& counts, int width, int height, Rgb8 bar) {
+  Image<Rgb8> out(width, height, Rgb8{255, 255, 255});
+  if (counts.empty()) return out;
+  size_t top = 1;
+  for (size_t c : counts) top = std::max(top, c);
+  const double log_top = std::log10(static_cast<double>(top) + 1.0);
+  const int n = static_cast<int>(counts.size());
+  for (int k = 0; k < n; ++k) {
+    const double h = std::log10(static_cast<double>(counts[static_cast<size_t>(k)]) + 1.0) / log_top;
+    const int bar_height = static_cast<int>(std::lround(h * (height - 1)));
+    for (int u = k * width / n; u < (k + 1) * width / n - 1; ++u)
+      for (int v = height - bar_height; v < height; ++v) out(u, v) = bar;
   }
   return out;
 }

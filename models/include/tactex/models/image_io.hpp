@@ -21,6 +21,13 @@ Image<Rgb8> readImageRgb(const std::string& path);
 
 /// Renames a finished temporary file or folder onto `path` (atomic on one filesystem).
 void atomicRename(const std::string& from, const std::string& path);
+/// Moves a finished `staging` folder onto `target`. An earlier output there (a folder holding
+/// `marker`, e.g. capture.yaml) is replaced, an empty folder too; anything else is refused with an
+/// InputError, so user files are never deleted. Readers see the old or the new folder, never half.
+/// `what` names such an output in messages ("capture").
+void publishFolder(const std::string& staging, const std::string& target, const std::string& marker,
+                   const std::string& what);
+
 /// "<dir>/.<name>.tmp-<pid>-<counter>" beside `path`.
 std::string temporarySibling(const std::string& path);
 

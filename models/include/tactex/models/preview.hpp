@@ -4,6 +4,8 @@
 
 #include <tactex/models/rgbd_frame.hpp>
 
+#include <Eigen/Core>
+
 #include <vector>
 
 namespace tactex {
@@ -31,6 +33,14 @@ Image<Rgb8> sideBySide(const std::vector<Image<Rgb8>>& images, int gap = 4, Rgb8
 /// then top to bottom, `gap` pixels apart: e.g. one picture per scene state.
 Image<Rgb8> contactSheet(const std::vector<Image<Rgb8>>& images, int columns, int shrink = 2, int gap = 4,
                          Rgb8 gap_color = {255, 255, 255});
+
+/// Draws a line segment (pixel coordinates) `thickness` pixels wide, clipped to the image; with
+/// `arrow`, an arrow head at b.
+void drawLine(Image<Rgb8>& image, const Eigen::Vector2d& a, const Eigen::Vector2d& b, Rgb8 color, int thickness = 2,
+              bool arrow = false);
+
+/// Bar chart of a histogram (counts per bin), log-scaled bar heights, white background.
+Image<Rgb8> histogramImage(const std::vector<size_t>& counts, int width = 400, int height = 200, Rgb8 bar = {200, 40, 40});
 
 /// A distinct colour for a mask value (a 9-colour qualitative palette, cycled).
 Rgb8 instanceColor(std::uint16_t mask_value);
