@@ -3,6 +3,7 @@
 #include "capture_job.hpp"
 #include "import_job.hpp"
 #include "inspect_job.hpp"
+#include "perception_eval.hpp"
 
 #include <tactex/models/action_io.hpp>
 #include <tactex/models/error.hpp>
@@ -88,6 +89,14 @@ int main(int argc, char** argv) {
   inspect_cmd->add_option("--state", inspect.state, "Scene state to inspect")->capture_default_str();
   inspect_cmd->add_option("--scene", inspect.scene, "Scene file: robot reach and the true table, for scoring");
 
+  tactex::PerceptionEvalOptions eval;
+  auto* eval_cmd = app.add_subcommand(
+      "eval-perception", "Support plane and candidates on random simulated arrangements of 0..N objects (figures)");
+  eval_cmd->add_option("--max-objects", eval.max_objects, "Largest object count")->capture_default_str();
+  eval_cmd->add_option("--arrangements", eval.arrangements, "Arrangements per object count")->capture_default_str();
+  eval_cmd->add_option("--frames", eval.frames, "Frames per scene")->capture_default_str();
+  eval_cmd->add_option("--seed", eval.seed, "Seed of arrangements and noise")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -114,6 +123,8 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << s.frames << " frame(s) of " << s.states << " state(s) to " << import_options.out
                 << " (intrinsics: fx " << s.fx << ", fy " << s.fy << ", cx " << s.cx
                 << ", cy " << s.cy << ")\n";
+    } else if (*eval_cmd) {
+      return tactex::evaluatePerception(eval);
     } else if (*inspect_cmd) {
       const tactex::InspectSummary s = tactex::inspectCapture(inspect);
       std::cout << "plane: " << s.plane_status << ", " << s.candidates << " candidate(s), initial push: " << s.push_status;

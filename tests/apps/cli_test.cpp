@@ -29,10 +29,10 @@ std::string readFile(const fs::path& path) {
 }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"render", "simulate", "demo"}) {
+  for (const char* sub : {"render", "simulate", "demo", "inspect", "eval-perception"}) {
     const CommandResult run = tactex(std::string(sub) + " --help");
     EXPECT_EQ(run.exit_code, 0) << sub;
-    EXPECT_NE(run.output.find("--out"), std::string::npos) << sub << ": " << run.output;
+    EXPECT_NE(run.output.find("Usage:"), std::string::npos) << sub << ": " << run.output;
   }
   EXPECT_NE(tactex("").exit_code, 0);  // a subcommand is required
 }
@@ -90,6 +90,14 @@ TEST(Cli, ActionsThatCannotRunAreRejectedBeforeAnythingRuns) {
   EXPECT_NE(run.output.find("push.yaml"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("no_such_object"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, EvalPerceptionPrintsOneRowPerObjectCount) {
+  const CommandResult run = tactex("eval-perception --max-objects 2 --arrangements 2 --seed 3");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 4) << run.output;  // header + 3 rows
+  EXPECT_NE(run.output.find("100 %"), std::string::npos) << run.output;
+  EXPECT_NE(tactex("eval-perception --frames 1").exit_code, 0);
 }
 
 TEST(Cli, BadSceneIsOneLineNamingTheFileAndWritesNothing) {

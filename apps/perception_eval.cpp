@@ -1,0 +1,142 @@
+#include "perception_eval.hpp"
+
+#include "capture_job.hpp"
+
+#include <tactex/models/error.hpp>
+#include <tactex/models/footprint.hpp>
+#include <tactex/models/scene_io.hpp>
+#include <tactex/perception/candidates.hpp>
+#include <tactex/perception/noisy_pixels.hpp>
+#include <tactex/sim/rgbd_sensor.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+
+namespace tactex {
+
+std::string PerceptionEvalOptions::validate() const {
+  if (max_objects < 0 || max_objects > 20) return "--max-objects must be 0..20";
+  if (arrangements < 1) return "--arrangements must be >= 1";
+  if (frames < 2) return "--frames must be >= 2";
+  return "";
+}
+
+namespace {
+
+/// `count` procedural boxes and cylinders placed at random on the default table, at least 3 cm
+/// apart, all in view and within reach (rejection sampling from `rng`).
+Scene randomArrangement(const Scene& base, int count, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> size(0.04, 0.12), height(0.04, 0.20), x(-0.5, 0.5), y(-0.3, 0.3),
+      yaw(-M_PI, M_PI), coin(0.0, 1.0);
+  for (int restart = 0; restart < 100; ++restart) {
+    Scene scene = base;
+    scene.objects.clear();
+    for (int k = 0; k < count; ++k) {
+      bool placed = false;
+      for (int attempt = 0; attempt < 300 && !placed; ++attempt) {  // objects one by one, then restart
+        SceneObject o;
+        o.id = "o" + std::to_string(k);
+        if (coin(rng) < 0.5) {
+          o.shape.type = ShapeSpec::Type::kBox;
+          o.shape.size = Eigen::Vector3d(size(rng), size(rng), height(rng));
+          o.mesh = makeBox(o.shape.size);
+        } else {
+          o.shape.type = ShapeSpec::Type::kCylinder;
+          o.shape.radius = size(rng) / 2;
+          o.shape.height = height(rng);
+          o.mesh = makeCylinder(o.shape.radius, o.shape.height);
+        }
+        o.rest = Pose2{x(rng), y(rng), yaw(rng)};
+        o.T_world_object = fromPose2(o.rest, restingHeight(o.mesh, o.rest.yaw));
+        o.mask_value = static_cast<std::uint16_t>(k + 1);
+        o.color = instanceColorFor(k);
+        const double r = std::hypot(o.rest.x - base.robot.base.x(), o.rest.y - base.robot.base.y());
+        bool ok = r > base.robot.reach_min + 0.06 && r < base.robot.reach_max - 0.06;
+        const Polygon2 mine = footprint(o.mesh, o.T_world_object);
+        for (const SceneObject& other : scene.objects)
+          ok = ok && polygonDistance(mine, footprint(other.mesh, other.T_world_object)) > 0.03;
+        scene.objects.push_back(std::move(o));
+        if (ok && checkScene(scene).empty()) placed = true;
+        else scene.objects.pop_back();
+      }
+      if (!placed) break;
+    }
+    if (static_cast<int>(scene.objects.size()) == count) return scene;
+  }
+  throw InputError("eval-perception: cannot place " + std::to_string(count) + " objects apart on the table");
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+Rgb8 instanceColorFor(int k) {
+  static const Rgb8 palette[] = {{180, 40, 40}, {40, 110, 200}, {230, 190, 40}, {60, 160, 60}, {160, 80, 160}};
+  return palette[k % 5];
+}
+
+int evaluatePerception(const PerceptionEvalOptions& options) {
+  if (const std::string problem = options.validate(); !problem.empty()) throw InputError(problem);
+  const Scene base = parseScene(embeddedDefaultScene(), "tabletop.yaml (embedded)", ".");
+  std::mt19937_64 rng(options.seed);
+  const Isometry3 T_camera_world = base.camera.T_world_camera.inverse();
+  const Eigen::Vector3d n_true = T_camera_world.linear() * Eigen::Vector3d::UnitZ();
+  std::printf("objects  scenes  plane angle error (median, max) deg  corner distance error (median, max) mm  "
+              "all objects one candidate\n");
+  for (int count = 0; count <= options.max_objects; ++count) {
+    std::vector<double> angles, distances;
+    int good = 0;
+    for (int a = 0; a < options.arrangements; ++a) {
+      const Scene scene = randomArrangement(base, count, rng);
+      sim::RgbdSensorSettings settings;
+      settings.seed = rng();
+      sim::RgbdSensor sensor(scene, settings);
+      std::vector<RgbdFrame> frames;
+      std::vector<const RgbdFrame*> pointers;
+      for (int k = 0; k < options.frames; ++k) frames.push_back(sensor.render(static_cast<std::uint64_t>(k)));
+      for (const RgbdFrame& f : frames) pointers.push_back(&f);
+      const OrganizedCloud cloud =
+          toCameraCloud(perception::reliableMeanFrame(perception::filterNoisyPixels(pointers), frames[0]), scene.camera);
+      const perception::PlaneFitResult plane = perception::fitSupportPlane(cloud);
+      if (plane.status != perception::PlaneFitStatus::kOk) {
+        angles.push_back(90.0);
+        distances.push_back(1.0);
+        continue;
+      }
+      angles.push_back(std::acos(std::clamp(std::abs(plane.plane.normal.dot(n_true)), 0.0, 1.0)) * 180.0 / M_PI);
+      double worst = 0.0;
+      for (double sx : {-0.5, 0.5})
+        for (double sy : {-0.5, 0.5})
+          worst = std::max(worst, std::abs(plane.plane.signedDistance(
+                                      T_camera_world * Vec3(sx * scene.table.size.x(), sy * scene.table.size.y(), 0.0))));
+      distances.push_back(worst);
+      // Every object (all are reachable and apart) is exactly one candidate, and no candidate is
+      // mostly background.
+      perception::CandidateResult found = perception::findCandidates(cloud, plane.plane, {}, nullptr, &plane.inliers);
+      std::map<int, int> per_object;
+      bool clean = true;
+      for (const perception::Candidate& c : found.candidates) {
+        std::map<std::uint16_t, size_t> votes;
+        for (size_t i : c.pixels) ++votes[frames[0].instance.data[i]];
+        const auto best = std::max_element(votes.begin(), votes.end(), [](auto& x, auto& y) { return x.second < y.second; });
+        if (best->first == 0) clean = false;
+        ++per_object[best->first];
+      }
+      for (int k = 1; k <= count; ++k) clean = clean && per_object[k] == 1;
+      good += clean;
+    }
+    std::printf("%7d  %6d  %12.3f %8.3f  %26.2f %8.2f  %8.0f %%\n", count, options.arrangements, median(angles),
+                *std::max_element(angles.begin(), angles.end()), median(distances) * 1000,
+                *std::max_element(distances.begin(), distances.end()) * 1000, 100.0 * good / options.arrangements);
+  }
+  return 0;
+}
+
+}  // namespace tactex
