@@ -151,6 +151,11 @@ InspectSummary inspectCapture(const InspectOptions& options) {
     Image<Rgb8> picked = base(frames[0]);
     for (size_t i = 0; i < candidates.labels.size(); ++i)
       if (candidates.labels[i] >= 0) tint(picked, i, instanceColor(static_cast<std::uint16_t>(candidates.labels[i] + 1)));
+    for (const perception::Candidate& c : candidates.candidates) {  // ids at the centroids
+      if (!(c.centroid.z() > 0.0)) continue;
+      const Vec2 uv = camera.project(c.centroid);
+      drawText(picked, c.id + (c.reachable ? "" : " (out of reach)"), static_cast<int>(uv.x()) - 8, static_cast<int>(uv.y()));
+    }
     if (push.status == perception::InitialPushStatus::kOk) {
       // The arrow: 10 cm from the face's centre along the push direction, in the action's frame.
       const Isometry3 T_camera_action = T_action_camera.inverse();

@@ -104,6 +104,13 @@ void writePngRgb(const Image<Rgb8>& image, const std::string& path) {
   writeMat(bgr, path);
 }
 
+void drawText(Image<Rgb8>& image, const std::string& text, int u, int v, Rgb8 color, double scale) {
+  cv::Mat rgb(image.height, image.width, CV_8UC3, image.data.data());  // shares the pixels
+  const cv::Point at(u, v);
+  cv::putText(rgb, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 4, cv::LINE_AA);
+  cv::putText(rgb, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(color.r, color.g, color.b), 1, cv::LINE_AA);
+}
+
 Image<std::uint16_t> readImage16(const std::string& path) {
   const cv::Mat mat = readMat(path);
   if (mat.depth() != CV_16U || mat.channels() != 1)

@@ -76,8 +76,9 @@ TEST(RealScenes, BottlesAndACartonOnACarpetKinectCloud) {
   TACTEX_REQUIRE_DATA_DIR(data);
   const RealScene s = perceive(data + "/real/pcl/milk_cartoon_all_small_clorox.pcd");
   // The carpeted floor at 0.6-1.2 m; the detergent bottle, the milk carton and the bleach bottle.
-  // (The white shape at the bottom-left border lies 0-3 mm above the fitted floor in this cloud, so
-  // it is floor to any height test; it is not checked here.)
+  // (The fourth bottle, cut by the bottom border, has no depth: 7843 of its white cap's pixels are
+  // NaN, closer than the Kinect measures, and the 702 with depth lie on the floor. No depth-based
+  // candidate can find it; it is not checked here.)
   expectSupportThrough(s, {{40, 280}, {200, 360}, {520, 360}, {600, 200}, {360, 440}}, 0.015);
   expectDistinctCandidates(s, {{140, 230}, {280, 170}, {450, 180}});
   expectSidePush(s);

@@ -19,6 +19,10 @@ void writePngRgb(const Image<Rgb8>& image, const std::string& path);
 Image<std::uint16_t> readImage16(const std::string& path);
 Image<Rgb8> readImageRgb(const std::string& path);
 
+/// Writes `text` (a short label, e.g. a candidate id) with its lower-left corner at pixel (u, v),
+/// in OpenCV's built-in Hershey font, on a dark outline so it reads on any background.
+void drawText(Image<Rgb8>& image, const std::string& text, int u, int v, Rgb8 color = {255, 255, 255}, double scale = 0.6);
+
 /// Renames a finished temporary file or folder onto `path` (atomic on one filesystem).
 void atomicRename(const std::string& from, const std::string& path);
 /// Moves a finished `staging` folder onto `target`. An earlier output there (a folder holding
