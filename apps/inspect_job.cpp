@@ -6,7 +6,7 @@
 #include <tactex/models/preview.hpp>
 #include <tactex/models/scene_io.hpp>
 #include <tactex/perception/initial_push.hpp>
-#include <tactex/perception/noisy_pixels.hpp>
+#include <tactex/perception/scene_perception.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -60,18 +60,18 @@ InspectSummary inspectCapture(const InspectOptions& options) {
   const PinholeCamera camera = capture.camera();
   const Isometry3 T_world_camera = capture.T_world_camera.value_or(Isometry3::Identity());
 
-  const perception::DepthStatistics stats = perception::filterNoisyPixels(pointers);
-  const OrganizedCloud cloud = toCameraCloud(perception::reliableMeanFrame(stats, frames[0]), camera);
-  const perception::PlaneFitResult plane = perception::fitSupportPlane(cloud);
-  perception::CandidateResult candidates;
+  const perception::ScenePerception seen = perception::perceiveScene(
+      pointers, camera, {}, capture.T_world_camera, scene ? &scene->robot : nullptr);
+  const perception::DepthStatistics& stats = seen.statistics;
+  const OrganizedCloud& cloud = seen.cloud;
+  const perception::PlaneFitResult& plane = seen.plane;
+  const perception::CandidateResult& candidates = seen.candidates;
   perception::InitialPushResult push;
   // The push is expressed in the world when the capture knows the camera's pose, else in the support
   // plane's own frame (z along its normal): a camera frame's x and y are not directions on the table.
   Isometry3 T_action_camera = T_world_camera;
   if (plane.status == perception::PlaneFitStatus::kOk) {
-    candidates = perception::findCandidates(cloud, plane.plane, {}, nullptr, &plane.inliers);
     if (!capture.T_world_camera) T_action_camera = candidates.T_cloud_plane.inverse();
-    if (scene && capture.T_world_camera) perception::markReachable(candidates, T_world_camera, scene->robot);
     push = perception::initialPush(cloud, plane.plane, candidates, T_action_camera);
   }
 

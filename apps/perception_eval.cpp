@@ -5,8 +5,7 @@
 #include <tactex/models/error.hpp>
 #include <tactex/models/footprint.hpp>
 #include <tactex/models/scene_io.hpp>
-#include <tactex/perception/candidates.hpp>
-#include <tactex/perception/noisy_pixels.hpp>
+#include <tactex/perception/scene_perception.hpp>
 #include <tactex/sim/rgbd_sensor.hpp>
 
 #include <algorithm>
@@ -102,9 +101,8 @@ int evaluatePerception(const PerceptionEvalOptions& options) {
       std::vector<const RgbdFrame*> pointers;
       for (int k = 0; k < options.frames; ++k) frames.push_back(sensor.render(static_cast<std::uint64_t>(k)));
       for (const RgbdFrame& f : frames) pointers.push_back(&f);
-      const OrganizedCloud cloud =
-          toCameraCloud(perception::reliableMeanFrame(perception::filterNoisyPixels(pointers), frames[0]), scene.camera);
-      const perception::PlaneFitResult plane = perception::fitSupportPlane(cloud);
+      const perception::ScenePerception seen = perception::perceiveScene(pointers, scene.camera);
+      const perception::PlaneFitResult& plane = seen.plane;
       if (plane.status != perception::PlaneFitStatus::kOk) {
         angles.push_back(90.0);
         distances.push_back(1.0);
@@ -119,7 +117,7 @@ int evaluatePerception(const PerceptionEvalOptions& options) {
       distances.push_back(worst);
       // Every object (all are reachable and apart) is exactly one candidate, and no candidate is
       // mostly background.
-      perception::CandidateResult found = perception::findCandidates(cloud, plane.plane, {}, nullptr, &plane.inliers);
+      const perception::CandidateResult& found = seen.candidates;
       std::map<int, int> per_object;
       bool clean = true;
       for (const perception::Candidate& c : found.candidates) {

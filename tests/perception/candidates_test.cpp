@@ -1,8 +1,7 @@
 // Object candidates on the simulated Kinect: every object of the default scene is one candidate,
 // an empty table has none, and an object out of the robot's reach is listed but not reachable.
 
-#include <tactex/perception/candidates.hpp>
-#include <tactex/perception/noisy_pixels.hpp>
+#include <tactex/perception/scene_perception.hpp>
 #include <tactex/sim/rgbd_sensor.hpp>
 #include <tactex_test/fixtures.hpp>
 
@@ -28,14 +27,11 @@ Perceived perceive(const Scene& scene, std::uint64_t seed) {
   std::vector<const RgbdFrame*> pointers;
   for (int k = 0; k < 5; ++k) frames.push_back(sensor.render(k));
   for (const RgbdFrame& f : frames) pointers.push_back(&f);
-  const DepthStatistics stats = filterNoisyPixels(pointers);
-  const OrganizedCloud cloud = toCameraCloud(reliableMeanFrame(stats, frames[0]), scene.camera);
+  ScenePerception seen = perceiveScene(pointers, scene.camera, {}, scene.camera.T_world_camera, &scene.robot);
   Perceived p;
   p.frame = frames[0];
-  p.plane = fitSupportPlane(cloud);
-  if (p.plane.status != PlaneFitStatus::kOk) return p;
-  p.candidates = findCandidates(cloud, p.plane.plane, {}, nullptr, &p.plane.inliers);
-  markReachable(p.candidates, scene.camera.T_world_camera, scene.robot);
+  p.plane = seen.plane;
+  p.candidates = seen.candidates;
   return p;
 }
 

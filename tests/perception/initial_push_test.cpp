@@ -2,7 +2,7 @@
 // and on the default scene the push lands on a side face of an object and pushes into it.
 
 #include <tactex/perception/initial_push.hpp>
-#include <tactex/perception/noisy_pixels.hpp>
+#include <tactex/perception/scene_perception.hpp>
 #include <tactex/sim/rgbd_sensor.hpp>
 #include <tactex_test/fixtures.hpp>
 
@@ -63,12 +63,10 @@ TEST(InitialPush, OnTheDefaultSceneThePushLandsOnASideFaceAndPushesIntoTheObject
   std::vector<const RgbdFrame*> pointers;
   for (int k = 0; k < 5; ++k) frames.push_back(sensor.render(k));
   for (const RgbdFrame& f : frames) pointers.push_back(&f);
-  const OrganizedCloud cloud = toCameraCloud(reliableMeanFrame(filterNoisyPixels(pointers), frames[0]), scene.camera);
-  const PlaneFitResult plane = fitSupportPlane(cloud);
+  const ScenePerception seen = perceiveScene(pointers, scene.camera, {}, scene.camera.T_world_camera, &scene.robot);
+  const PlaneFitResult& plane = seen.plane;
   ASSERT_EQ(plane.status, PlaneFitStatus::kOk);
-  CandidateResult candidates = findCandidates(cloud, plane.plane, {}, nullptr, &plane.inliers);
-  markReachable(candidates, scene.camera.T_world_camera, scene.robot);
-  const InitialPushResult push = initialPush(cloud, plane.plane, candidates, scene.camera.T_world_camera);
+  const InitialPushResult push = initialPush(seen.cloud, plane.plane, seen.candidates, scene.camera.T_world_camera);
   ASSERT_EQ(push.status, InitialPushStatus::kOk);
   // A side face: its normal far from the plane's.
   EXPECT_LT(std::abs(push.face.normal.dot(plane.plane.normal)), std::cos(60.0 * M_PI / 180.0));
