@@ -9,7 +9,6 @@
 #include <tactex/sim/rgbd_sensor.hpp>
 
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -29,12 +28,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::string stateName(const char* what, int state) {
-  char name[64];
-  std::snprintf(name, sizeof(name), "%s_state%03d.png", what, state);
-  return name;
-}
 
 }  // namespace
 
@@ -77,10 +70,10 @@ CaptureSummary runCapture(const Scene& scene, std::vector<PushAction> actions, c
       if (k == 0) {  // one set of pictures per state
         const Image<Rgb8> depth = depthPreview(frame);
         const Image<Rgb8> mask = maskOverlay(frame.color, frame.instance);
-        writePngRgb(frame.color, (preview / stateName("color", state)).string());
-        writePngRgb(depth, (preview / stateName("depth", state)).string());
-        writePngRgb(mask, (preview / stateName("mask", state)).string());
-        if (state == 0) writePngRgb(sideBySide({frame.color, depth, mask}), (preview / stateName("overview", 0)).string());
+        writePngRgb(frame.color, (preview / previewFileName("color", state)).string());
+        writePngRgb(depth, (preview / previewFileName("depth", state)).string());
+        writePngRgb(mask, (preview / previewFileName("mask", state)).string());
+        if (state == 0) writePngRgb(sideBySide({frame.color, depth, mask}), (preview / previewFileName("overview", 0)).string());
         sheet.push_back(mask);
       }
       ++summary.frames;

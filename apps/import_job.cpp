@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -40,13 +39,8 @@ ImportSummary writeImport(const std::vector<RgbdFrame>& frames, const Intrinsics
     const int state = options.same_state ? 0 : static_cast<int>(k);
     writer.addFrame(frame, state);
     if (!options.same_state || k == 0) {
-      char name[64];
-      std::snprintf(name, sizeof(name), "depth_state%03d.png", state);
-      writePngRgb(depthPreview(frame), (preview / name).string());
-      if (!frame.color.empty()) {
-        std::snprintf(name, sizeof(name), "color_state%03d.png", state);
-        writePngRgb(frame.color, (preview / name).string());
-      }
+      writePngRgb(depthPreview(frame), (preview / previewFileName("depth", state)).string());
+      if (!frame.color.empty()) writePngRgb(frame.color, (preview / previewFileName("color", state)).string());
     }
     ++summary.frames;
     summary.states = state + 1;

@@ -38,6 +38,13 @@ void addCaptureOptions(CLI::App* cmd, tactex::CaptureOptions& options, bool out_
   cmd->add_option("--seed", options.seed, "Sensor noise seed")->capture_default_str();
 }
 
+/// --out and --same-state, shared by the importers; `unit` is what one input holds ("file", "frame").
+void addImportOptions(CLI::App* cmd, tactex::ImportOptions& options, const std::string& unit) {
+  cmd->add_option("--out", options.out, "Output capture folder (replaced when complete)")->required();
+  cmd->add_flag("--same-state", options.same_state,
+                "The inputs show one static scene state (default: one state per " + unit + ")");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,16 +77,12 @@ int main(int argc, char** argv) {
   tactex::ImportOptions import_options;
   auto* pcd_cmd = import_cmd->add_subcommand("pcd", "Organized PCL clouds (.pcd, XYZ / XYZRGB(A), camera frame)");
   pcd_cmd->add_option("files", pcd_files, "The .pcd files, in order")->required();
-  pcd_cmd->add_option("--out", import_options.out, "Output capture folder (replaced when complete)")->required();
-  pcd_cmd->add_flag("--same-state", import_options.same_state,
-                    "The files are frames of one static scene state (default: one state per file)");
+  addImportOptions(pcd_cmd, import_options, "file");
 
   std::string tiff_folder;
   auto* tiff_cmd = import_cmd->add_subcommand("tiff", "A PCL grabber recording: *_depth.tiff, *_rgb.tiff, *.xml intrinsics");
   tiff_cmd->add_option("folder", tiff_folder, "The recording's folder")->required();
-  tiff_cmd->add_option("--out", import_options.out, "Output capture folder (replaced when complete)")->required();
-  tiff_cmd->add_flag("--same-state", import_options.same_state,
-                     "The frames show one static scene state (default: one state per frame)");
+  addImportOptions(tiff_cmd, import_options, "frame");
 
   tactex::InspectOptions inspect;
   auto* inspect_cmd = app.add_subcommand(

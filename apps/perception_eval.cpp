@@ -4,6 +4,7 @@
 
 #include <tactex/models/error.hpp>
 #include <tactex/models/footprint.hpp>
+#include <tactex/models/preview.hpp>
 #include <tactex/models/scene_io.hpp>
 #include <tactex/perception/scene_perception.hpp>
 #include <tactex/sim/rgbd_sensor.hpp>
@@ -51,7 +52,7 @@ Scene randomArrangement(const Scene& base, int count, std::mt19937_64& rng) {
         o.rest = Pose2{x(rng), y(rng), yaw(rng)};
         o.T_world_object = fromPose2(o.rest, restingHeight(o.mesh, o.rest.yaw));
         o.mask_value = static_cast<std::uint16_t>(k + 1);
-        o.color = instanceColorFor(k);
+        o.color = instanceColor(static_cast<std::uint16_t>(k + 1));
         const double r = std::hypot(o.rest.x - base.robot.base.x(), o.rest.y - base.robot.base.y());
         bool ok = r > base.robot.reach_min + 0.06 && r < base.robot.reach_max - 0.06;
         const Polygon2 mine = footprint(o.mesh, o.T_world_object);
@@ -75,11 +76,6 @@ double median(std::vector<double> v) {
 }
 
 }  // namespace
-
-Rgb8 instanceColorFor(int k) {
-  static const Rgb8 palette[] = {{180, 40, 40}, {40, 110, 200}, {230, 190, 40}, {60, 160, 60}, {160, 80, 160}};
-  return palette[k % 5];
-}
 
 int evaluatePerception(const PerceptionEvalOptions& options) {
   if (const std::string problem = options.validate(); !problem.empty()) throw InputError(problem);

@@ -1,8 +1,6 @@
 #pragma once
 // tactex eval-perception: the scene perception issue's "must reach" figures on simulated scenes.
 
-#include <tactex/models/image.hpp>
-
 #include <cstdint>
 #include <string>
 
@@ -19,8 +17,5 @@ struct PerceptionEvalOptions {
 /// Prints, per object count: median plane angle and distance error (at the table corners) and
 /// the share of scenes where every reachable object is exactly one candidate. Returns 0.
 int evaluatePerception(const PerceptionEvalOptions& options);
-
-/// The colour of the k-th generated object.
-Rgb8 instanceColorFor(int k);
 
 }  // namespace tactex

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -131,6 +132,12 @@ Image<Rgb8> histogramImage(const std::vector<size_t>& counts, int width, int hei
       for (int v = height - bar_height; v < height; ++v) out(u, v) = bar;
   }
   return out;
+}
+
+std::string previewFileName(const std::string& what, int state) {
+  char number[16];
+  std::snprintf(number, sizeof(number), "%03d", state);
+  return what + "_state" + number + ".png";
 }
 
 Rgb8 instanceColor(std::uint16_t mask_value) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <string>
 #include <vector>
 
 namespace tactex {
@@ -41,6 +42,9 @@ void drawLine(Image<Rgb8>& image, const Eigen::Vector2d& a, const Eigen::Vector2
 
 /// Bar chart of a histogram (counts per bin), log-scaled bar heights, white background.
 Image<Rgb8> histogramImage(const std::vector<size_t>& counts, int width = 400, int height = 200, Rgb8 bar = {200, 40, 40});
+
+/// "WHAT_stateNNN.png": the file name of a per-state preview picture (e.g. depth of state 3).
+std::string previewFileName(const std::string& what, int state);
 
 /// A distinct colour for a mask value (a 9-colour qualitative palette, cycled).
 Rgb8 instanceColor(std::uint16_t mask_value);
