@@ -26,6 +26,7 @@ include(TactexTargets)
 
 # Layers, bottom up; each folder is one library and uses only the layers listed before it.
 add_subdirectory(models)
+add_subdirectory(solvers)
 add_subdirectory(sim)
 add_subdirectory(perception)
 add_subdirectory(apps)

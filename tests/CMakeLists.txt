@@ -35,6 +35,7 @@ function(tactex_module_tests module)
 endfunction()
 
 tactex_module_tests(models LIBS tactex::models)
+tactex_module_tests(solvers LIBS tactex::solvers)
 tactex_module_tests(sim LIBS tactex::sim)
 tactex_module_tests(perception LIBS tactex::perception tactex::sim)  # sim only makes test data
 tactex_module_tests(apps LIBS tactex::models)

@@ -1,0 +1,145 @@
+#pragma once
+// The Stanford bunny range scans of $TACTEX_DATA_DIR/real/bunny for the ICP data tests and the ICP
+// benchmark. tactex::loadMesh cannot read them (they hold no faces, only a vertex list and a
+// range_grid, and assimp keeps only triangles), so this reads the vertex list itself.
+
+#include <tactex/models/pose.hpp>
+#include <tactex/solvers/normals.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tactex::test {
+
+/// The vertices of an ASCII Stanford scan PLY whose first element is `vertex` with float x y z first.
+/// Throws std::runtime_error naming the file on anything else.
+inline std::vector<Eigen::Vector3f> readStanfordScan(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  auto next = [&]() {
+    if (!std::getline(in, line)) throw std::runtime_error(path + ": truncated header");
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // the files have CRLF line endings
+  };
+  next();
+  if (line != "ply") throw std::runtime_error(path + ": not a PLY file");
+  long vertices = -1;
+  int properties = 0;
+  bool in_vertex = false;
+  for (next(); line != "end_header"; next()) {
+    std::istringstream words(line);
+    std::string word;
+    words >> word;
+    if (word == "format") {
+      words >> word;
+      if (word != "ascii") throw std::runtime_error(path + ": only ASCII PLY is read");
+    } else if (word == "element") {
+      std::string name;
+      long count = 0;
+      words >> name >> count;
+      in_vertex = name == "vertex";
+      if (in_vertex) {
+        if (vertices >= 0) throw std::runtime_error(path + ": two vertex elements");
+        vertices = count;
+      } else if (vertices < 0) {
+        throw std::runtime_error(path + ": vertex is not the first element");
+      }
+    } else if (word == "property" && in_vertex) {
+      std::string type, name;
+      words >> type >> name;
+      static const char* const kXyz[] = {"x", "y", "z"};
+      if (properties < 3 && (type != "float" || name != kXyz[properties]))
+        throw std::runtime_error(path + ": vertex properties must start with float x y z");
+      ++properties;
+    }
+  }
+  if (vertices < 0 || properties < 3) throw std::runtime_error(path + ": no vertex x y z");
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(static_cast<size_t>(vertices));
+  for (long i = 0; i < vertices; ++i) {
+    if (!std::getline(in, line)) throw std::runtime_error(path + ": truncated vertex list");
+    std::istringstream words(line);
+    Eigen::Vector3f p;
+    if (!(words >> p.x() >> p.y() >> p.z())) throw std::runtime_error(path + ": bad vertex line");
+    points.push_back(p);
+  }
+  return points;
+}
+
+/// T_000_scan (maps scan points into bun000's frame) for `scan` (e.g. "bun045.ply") from bun.conf
+/// lines `bmesh FILE tx ty tz qx qy qz qw`. Convention (data README, real/bunny): with R(q) the
+/// rotation of the unit quaternion (w = qw), p_000 = R(q)^T p + t.
+inline Isometry3 stanfordPose(const std::string& conf_path, const std::string& scan) {
+  std::ifstream in(conf_path);
+  if (!in) throw std::runtime_error(conf_path + ": cannot open");
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string kind, file;
+    words >> kind >> file;
+    if (kind != "bmesh" || file != scan) continue;
+    double t[3], q[4];
+    if (!(words >> t[0] >> t[1] >> t[2] >> q[0] >> q[1] >> q[2] >> q[3]))
+      throw std::runtime_error(conf_path + ": bad bmesh line for " + scan);
+    const Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);  // Eigen's constructor takes (w, x, y, z)
+    Isometry3 T = Isometry3::Identity();
+    T.linear() = rotation.normalized().toRotationMatrix().transpose();
+    T.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+    return T;
+  }
+  throw std::runtime_error(conf_path + ": no bmesh line for " + scan);
+}
+
+/// The registration problem of the ICP data test and benchmark: Stanford bun045 (source) onto bun000
+/// (target), both voxel-downsampled at 2 mm, with PCA normals (1 cm, at most 30 neighbours) on both
+/// (the target's for point-to-plane; the source's only for libraries that want them), and the truth
+/// from bun.conf.
+struct BunnyPair {
+  std::vector<Eigen::Vector3f> source, target;
+  std::vector<Eigen::Vector3f> source_normals, target_normals;
+  Isometry3 T_true = Isometry3::Identity();     // T_000_045 = T_target_source
+  Eigen::Vector3d source_centroid = Eigen::Vector3d::Zero();  // where translation errors are measured
+  /// The start of the fine (1 cm, 5 mm) registration: the truth, off by 3 deg about (1, -1, 2) through
+  /// the source centroid and by (3, -2, 2) mm (the raw scans are 34 deg / 35 mm apart, beyond a 1 cm
+  /// gate: from the identity a coarse-to-fine schedule from 5 cm is needed).
+  Isometry3 T_initial = Isometry3::Identity();
+
+  struct Error {
+    double rotation_deg;
+    double translation_mm;  // at the source centroid
+  };
+  Error error(const Isometry3& T_target_source) const {
+    const double deg = rotationAngle(T_target_source.linear(), T_true.linear()) * 180.0 / 3.14159265358979323846;
+    return {deg, 1e3 * (T_target_source * source_centroid - T_true * source_centroid).norm()};
+  }
+};
+
+inline BunnyPair loadBunnyPair(const std::string& data_dir) {
+  const std::string folder = data_dir + "/real/bunny/";
+  BunnyPair pair;
+  pair.source = solvers::voxelDownsample(readStanfordScan(folder + "bun045.ply"), 0.002f);
+  pair.target = solvers::voxelDownsample(readStanfordScan(folder + "bun000.ply"), 0.002f);
+  // Turned towards a viewpoint 1 m along +z (the sign does not enter point-to-plane).
+  const Eigen::Vector3f viewpoint(0.0f, 0.0f, 1.0f);
+  pair.source_normals = solvers::estimateNormals(pair.source, 0.01f, 30, viewpoint);
+  pair.target_normals = solvers::estimateNormals(pair.target, 0.01f, 30, viewpoint);
+  pair.T_true = stanfordPose(folder + "bun.conf", "bun000.ply").inverse() * stanfordPose(folder + "bun.conf", "bun045.ply");
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& p : pair.source) sum += p.cast<double>();
+  pair.source_centroid = sum / static_cast<double>(pair.source.size());
+  const Eigen::Vector3d c = pair.source_centroid;
+  Isometry3 offset = Isometry3::Identity();  // source frame: turn about c, then shift
+  offset.linear() = Eigen::AngleAxisd(3.0 * 3.14159265358979323846 / 180.0, Eigen::Vector3d(1.0, -1.0, 2.0).normalized())
+                        .toRotationMatrix();
+  offset.translation() = c - offset.linear() * c + Eigen::Vector3d(0.003, -0.002, 0.002);
+  pair.T_initial = pair.T_true * offset;
+  return pair;
+}
+
+}  // namespace tactex::test
