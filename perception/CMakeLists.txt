@@ -3,4 +3,5 @@
 file(GLOB PERCEPTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 tactex_library(perception
   SOURCES ${PERCEPTION_SOURCES}
-  PUBLIC_DEPS tactex::models)
+  PUBLIC_DEPS tactex::models tactex::solvers
+  PRIVATE_DEPS tactex::dep::opencv)  # GrabCut

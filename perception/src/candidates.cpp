@@ -60,7 +60,10 @@ CandidateResult findCandidates(const OrganizedCloud& cloud, const Plane& plane, 
     for (int v = 0; v < cloud.height; v += 4)
       for (int u = 0; u < cloud.width; u += 4) {
         const size_t i = static_cast<size_t>(v) * cloud.width + u;
-        if ((*inliers)[i]) support.push_back((T_plane_cloud * cloud.points[i].cast<double>()).head<2>());
+        // The inliers may be another view's (the scene tracker's first one): where this cloud has no
+        // point, there is nothing to outline (a NaN would make the hull, and every candidate, void).
+        if ((*inliers)[i] && cloud.points[i].allFinite())
+          support.push_back((T_plane_cloud * cloud.points[i].cast<double>()).head<2>());
       }
     result.support = convexHull(std::move(support));
   }

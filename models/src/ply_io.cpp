@@ -1,0 +1,44 @@
+#include <tactex/models/error.hpp>
+#include <tactex/models/image_io.hpp>
+#include <tactex/models/ply_io.hpp>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace tactex {
+
+void writePointsPly(const std::string& path, const std::vector<Eigen::Vector3f>& points,
+                    const std::vector<Eigen::Vector3f>& normals, const std::vector<Rgb8>& colors) {
+  if ((!normals.empty() && normals.size() != points.size()) || (!colors.empty() && colors.size() != points.size()))
+    throw std::invalid_argument("writePointsPly: normals or colours differ in count from the points");
+  const std::string tmp = temporarySibling(path);
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw InputError(path, "cannot be written");
+    out << "ply\nformat binary_little_endian 1.0\ncomment tactex object model, metres\nelement vertex " << points.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\n";
+    if (!normals.empty()) out << "property float nx\nproperty float ny\nproperty float nz\n";
+    if (!colors.empty()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    out << "end_header\n";
+    static_assert(sizeof(float) == 4, "PLY floats are 4 bytes");
+    for (size_t k = 0; k < points.size(); ++k) {  // x86 and ARM are little-endian: floats as they are
+      out.write(reinterpret_cast<const char*>(points[k].data()), 12);
+      if (!normals.empty()) {
+        const Eigen::Vector3f n = normals[k].allFinite() ? normals[k] : Eigen::Vector3f::Zero();
+        out.write(reinterpret_cast<const char*>(n.data()), 12);
+      }
+      if (!colors.empty()) out.write(reinterpret_cast<const char*>(&colors[k]), 3);
+    }
+    out.flush();
+    if (!out) {
+      out.close();
+      std::filesystem::remove(tmp);
+      throw InputError(path, "write failed");
+    }
+  }
+  atomicRename(tmp, path);
+}
+
+}  // namespace tactex

@@ -1,0 +1,99 @@
+#pragma once
+// Following whatever moved between the states of a static camera (thesis Ch. 3): per transition the
+// change sets, which object they belong to, its motion, the model update (Eq. 3.2), and masks by
+// projection (Sec. 3.4). Used by `tactex track` and by exploration; works on any capture.
+
+#include <tactex/perception/candidates.hpp>
+#include <tactex/perception/change_sets.hpp>
+#include <tactex/perception/object_model.hpp>
+#include <tactex/perception/projection.hpp>
+#include <tactex/perception/support_plane.hpp>
+#include <tactex/perception/tracking.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tactex::perception {
+
+struct SceneTrackerSettings {  // one config fans out to the steps
+  ObservationSettings observation;
+  PlaneFitSettings plane;
+  CandidateSettings candidates;
+  ChangeSetSettings change_sets;
+  TrackingSettings tracking;
+  ObjectModelSettings model;
+  ProjectionSettings projection;
+  double support_margin = 0.008;  // m: points this close to the plane are support, never matched by ICP
+  int min_moved_pixels = 150;     // fewer changed pixels on any object: nothing moved
+  int min_component_pixels = 12;  // changed regions (8-connected) smaller than this are flicker
+  double max_motion = 0.2;        // m: changed regions farther than this from the object's are not its motion
+  double max_push_distance = 0.05;  // m: a push this close to an object's points was aimed at it
+  bool enlarge_change_sets = true;  // thesis end of Sec. 3.2: C- and C+ are enlarged with the views of
+  int enlarge_below = 1000000;      // earlier states when either has fewer pixels than this (default:
+                                    // always, the thesis's "maximise the change set sizes") ...
+  int enlarge_states = 3;           // ... using the best of the views of the last this many states
+  bool initial_from_previous = true;  // start ICP from the object's previous motion (else identity)
+  std::string validate() const;
+};
+
+enum class StepOutcome {
+  kMoved,          // one object moved and was tracked (see tracking.status)
+  kNothingMoved,   // no change set: a pushed object is marked not movable
+};
+const char* toString(StepOutcome outcome);
+
+struct StepReport {
+  int from_state = 0;                 // transition from_state -> from_state + 1
+  StepOutcome outcome = StepOutcome::kNothingMoved;
+  std::string model;                  // id of the moved (or pushed, not movable) model; "" if none
+  bool new_model = false;             // the model was created by this step
+  ChangeSets change_sets;             // as first computed (with the model's old mask)
+  size_t minus = 0, plus = 0;         // change-set sizes used (after enlargement)
+  int enlarged_with = -1;             // state whose view enlarged the change sets, -1 if none
+  TrackingResult tracking;
+  double seconds_change_sets = 0.0, seconds_tracking = 0.0, seconds_model = 0.0, seconds_total = 0.0;
+};
+
+class SceneTracker {
+ public:
+  explicit SceneTracker(const PinholeCamera& camera, const SceneTrackerSettings& settings = {});
+
+  /// The first state: support plane and candidates. Returns the plane fit (status not ok: later
+  /// steps still run, without excluding the support from ICP).
+  const PlaneFitResult& start(Observation first);
+
+  /// The next state, after a push. `pushed_camera` is where the robot pushed (camera frame, m) when
+  /// known: if nothing moved, the object there is marked not movable.
+  StepReport step(Observation next, const std::optional<Eigen::Vector3d>& pushed_camera = std::nullopt);
+
+  const std::vector<ObjectModel>& models() const { return models_; }
+  const std::vector<Observation>& observations() const { return observations_; }
+  const PlaneFitResult& plane() const { return plane_; }
+  const CandidateResult& candidates() const { return candidates_; }  // of the first state
+
+  /// The model's mask in `state` by projection (thesis Sec. 3.4), occlusion-tested against that view.
+  ProjectedMask projectedMask(const ObjectModel& model, int state) const;
+  /// The change sets alone: C+ of (state - 1 -> state) and C- of (state -> state + 1), as stored.
+  Image<std::uint8_t> partialMask(const ObjectModel& model, int state) const;
+  /// Per pixel of the view of `state`: 1 where the point is not the support (plane + margin) and reliable.
+  const std::vector<std::uint8_t>& foreground(int state) const { return foreground_.at(static_cast<size_t>(state)); }
+
+ private:
+  std::vector<std::uint8_t> foregroundOf(const Observation& view) const;
+  void keepObjectChanges(ChangeSets& c, const Observation& P, const Observation& Q,
+                         const Image<std::uint8_t>* old_mask) const;
+  void markNotMovable(const Eigen::Vector3d& pushed_camera, int state, StepReport& report);
+
+  PinholeCamera camera_;
+  SceneTrackerSettings settings_;
+  std::vector<Observation> observations_;
+  std::vector<std::vector<std::uint8_t>> foreground_;
+  PlaneFitResult plane_;
+  CandidateResult candidates_;
+  std::vector<ObjectModel> models_;
+  std::vector<int> moved_model_;  // per transition: index of the model that moved, -1 none
+  int next_id_ = 0;
+};
+
+}  // namespace tactex::perception

@@ -1,0 +1,30 @@
+#include <tactex/perception/initial_push.hpp>
+#include <tactex/perception/observation.hpp>
+
+#include <stdexcept>
+
+namespace tactex::perception {
+
+std::string ObservationSettings::validate() const {
+  if (const std::string p = noisy_pixels.validate(); !p.empty()) return "noisy_pixels: " + p;
+  if (normal_radius < 1) return "normal_radius must be >= 1";
+  return "";
+}
+
+Observation observe(const std::vector<const RgbdFrame*>& frames, const PinholeCamera& camera, int state,
+                    const ObservationSettings& settings) {
+  if (const std::string problem = settings.validate(); !problem.empty())
+    throw std::invalid_argument("ObservationSettings: " + problem);
+  Observation o;
+  o.state = state;
+  o.intrinsics = camera.K;
+  DepthStatistics stats = filterNoisyPixels(frames, settings.noisy_pixels);
+  o.filter_status = stats.status;
+  o.frame = reliableMeanFrame(stats, *frames.front());
+  o.stddev = std::move(stats.stddev);
+  o.cloud = toCameraCloud(o.frame, camera);
+  o.normals = organizedNormals(o.cloud, settings.normal_radius);
+  return o;
+}
+
+}  // namespace tactex::perception

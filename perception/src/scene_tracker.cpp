@@ -1,0 +1,393 @@
+#include <tactex/perception/scene_tracker.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace tactex::perception {
+
+std::string SceneTrackerSettings::validate() const {
+  if (std::string p = observation.validate(); !p.empty()) return "observation: " + p;
+  if (std::string p = plane.validate(); !p.empty()) return "plane: " + p;
+  if (std::string p = candidates.validate(); !p.empty()) return "candidates: " + p;
+  if (std::string p = change_sets.validate(); !p.empty()) return "change_sets: " + p;
+  if (std::string p = tracking.validate(); !p.empty()) return "tracking: " + p;
+  if (std::string p = model.validate(); !p.empty()) return "model: " + p;
+  if (std::string p = projection.validate(); !p.empty()) return "projection: " + p;
+  if (!(support_margin >= 0.0)) return "support_margin must be >= 0";
+  if (min_moved_pixels < 1) return "min_moved_pixels must be >= 1";
+  if (enlarge_below < 0 || enlarge_states < 1) return "enlarge_below must be >= 0 and enlarge_states >= 1";
+  if (!(max_motion > 0.0)) return "max_motion must be positive";
+  if (min_component_pixels < 1) return "min_component_pixels must be >= 1";
+  return "";
+}
+
+const char* toString(StepOutcome outcome) {
+  switch (outcome) {
+    case StepOutcome::kMoved: return "moved";
+    case StepOutcome::kNothingMoved: return "nothing_moved";
+  }
+  return "?";
+}
+
+SceneTracker::SceneTracker(const PinholeCamera& camera, const SceneTrackerSettings& settings)
+    : camera_(camera), settings_(settings) {
+  if (const std::string problem = settings.validate(); !problem.empty())
+    throw std::invalid_argument("SceneTrackerSettings: " + problem);
+}
+
+namespace {
+
+/// Pixels of `mask`'s components (8-connected) with their sizes, largest first.
+struct Component {
+  std::vector<std::uint32_t> pixels;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+};
+
+std::vector<Component> components(const Image<std::uint8_t>& mask, const std::vector<const OrganizedCloud*>& clouds,
+                                  const std::vector<const Image<std::uint8_t>*>& owners) {
+  const int W = mask.width, H = mask.height;
+  std::vector<std::uint8_t> seen(mask.size(), 0);
+  std::vector<Component> out;
+  std::vector<std::uint32_t> stack;
+  for (size_t start = 0; start < mask.size(); ++start) {
+    if (!mask.data[start] || seen[start]) continue;
+    Component c;
+    stack.assign(1, static_cast<std::uint32_t>(start));
+    seen[start] = 1;
+    while (!stack.empty()) {
+      const std::uint32_t i = stack.back();
+      stack.pop_back();
+      c.pixels.push_back(i);
+      const int u = static_cast<int>(i % static_cast<std::uint32_t>(W)), v = static_cast<int>(i / static_cast<std::uint32_t>(W));
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          const int uu = u + du, vv = v + dv;
+          if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
+          const size_t j = static_cast<size_t>(vv) * W + uu;
+          if (mask.data[j] && !seen[j]) {
+            seen[j] = 1;
+            stack.push_back(static_cast<std::uint32_t>(j));
+          }
+        }
+    }
+    size_t n = 0;  // the 3D centroid from the view each pixel's change came from
+    for (const std::uint32_t i : c.pixels)
+      for (size_t k = 0; k < clouds.size(); ++k)
+        if (owners[k]->data[i] && clouds[k]->points[i].allFinite()) {
+          c.centroid += clouds[k]->points[i].cast<double>();
+          ++n;
+          break;
+        }
+    if (n > 0) c.centroid /= static_cast<double>(n);
+    out.push_back(std::move(c));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Component& a, const Component& b) { return a.pixels.size() > b.pixels.size(); });
+  return out;
+}
+
+std::vector<std::uint32_t> keepIn(const std::vector<std::uint32_t>& pixels, const Image<std::uint8_t>& keep) {
+  std::vector<std::uint32_t> out;
+  for (const std::uint32_t i : pixels)
+    if (keep.data[i]) out.push_back(i);
+  return out;
+}
+
+std::vector<std::uint32_t> unite(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b) {
+  std::vector<std::uint32_t> out;
+  out.reserve(a.size() + b.size());
+  std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  return out;
+}
+
+template <typename T>
+std::vector<T> pick(const std::vector<T>& values, const std::vector<std::uint32_t>& pixels) {
+  std::vector<T> out;
+  out.reserve(pixels.size());
+  for (const std::uint32_t i : pixels) out.push_back(values[i]);
+  return out;
+}
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> SceneTracker::foregroundOf(const Observation& o) const {
+  std::vector<std::uint8_t> fg(o.cloud.points.size(), 0);
+  const bool plane_ok = plane_.status == PlaneFitStatus::kOk;
+  for (size_t i = 0; i < fg.size(); ++i) {
+    const Eigen::Vector3f& p = o.cloud.points[i];
+    if (!p.allFinite()) continue;
+    fg[i] = !plane_ok || plane_.plane.signedDistance(p.cast<double>()) > settings_.support_margin;
+  }
+  return fg;
+}
+
+const PlaneFitResult& SceneTracker::start(Observation first) {
+  if (!observations_.empty()) throw std::logic_error("SceneTracker::start called twice");
+  plane_ = fitSupportPlane(first.cloud, settings_.plane);
+  if (plane_.status == PlaneFitStatus::kOk)
+    candidates_ = findCandidates(first.cloud, plane_.plane, settings_.candidates, nullptr, &plane_.inliers);
+  else
+    candidates_.status = CandidateStatus::kNoCandidates;
+  foreground_.push_back(foregroundOf(first));
+  observations_.push_back(std::move(first));
+  return plane_;
+}
+
+ProjectedMask SceneTracker::projectedMask(const ObjectModel& model, int state) const {
+  const Observation& view = observations_.at(static_cast<size_t>(state));
+  return projectPoints(model.pointsAt(state), model.T_camera_obj(state), camera_.K, settings_.projection, &view.frame.depth);
+}
+
+Image<std::uint8_t> SceneTracker::partialMask(const ObjectModel& model, int state) const {
+  const Observation& view = observations_.at(static_cast<size_t>(state));
+  Image<std::uint8_t> mask(view.width(), view.height(), 0);
+  for (const ModelTransition& t : model.transitions()) {
+    if (t.from_state == state - 1)
+      for (const std::uint32_t i : t.plus_pixels) mask.data[i] = 1;
+    if (t.from_state == state)
+      for (const std::uint32_t i : t.minus_pixels) mask.data[i] = 1;
+  }
+  return mask;
+}
+
+/// The pixels of the change sets that belong to one object: the changed regions around the largest
+/// one (or the one on the object's old mask), within max_motion of it. Changes farther away are
+/// other objects' flicker, not this motion.
+void SceneTracker::keepObjectChanges(ChangeSets& c, const Observation& P, const Observation& Q,
+                                     const Image<std::uint8_t>* old_mask) const {
+  const int W = P.width(), H = P.height();
+  const Image<std::uint8_t> minus = pixelMask(W, H, c.minus), plus = pixelMask(W, H, c.plus);
+  Image<std::uint8_t> any(W, H, 0);
+  for (size_t i = 0; i < any.size(); ++i) any.data[i] = minus.data[i] | plus.data[i];
+  std::vector<Component> parts = components(any, {&P.cloud, &Q.cloud}, {&minus, &plus});
+  parts.erase(std::remove_if(parts.begin(), parts.end(),
+                             [&](const Component& p) { return p.pixels.size() < static_cast<size_t>(settings_.min_component_pixels); }),
+              parts.end());
+  Image<std::uint8_t> keep(W, H, 0);
+  if (!parts.empty()) {
+    size_t seed = 0;
+    if (old_mask) {  // the region most on the object's old mask
+      size_t best = 0;
+      for (size_t k = 0; k < parts.size(); ++k) {
+        size_t on = 0;
+        for (const std::uint32_t i : parts[k].pixels) on += old_mask->data[i] != 0;
+        if (on > best) best = on, seed = k;
+      }
+    }
+    for (const Component& p : parts)
+      if ((p.centroid - parts[seed].centroid).norm() <= settings_.max_motion)
+        for (const std::uint32_t i : p.pixels) keep.data[i] = 1;
+  }
+  c.minus = keepIn(c.minus, keep);
+  c.plus = keepIn(c.plus, keep);
+}
+
+StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vector3d>& pushed_camera) {
+  if (observations_.empty()) throw std::logic_error("SceneTracker::step before start");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = static_cast<int>(observations_.size()) - 1;
+  // Refused before anything is kept: a view of another size must not become the next step's P.
+  if (next.width() != observations_.back().width() || next.height() != observations_.back().height())
+    throw std::invalid_argument("SceneTracker::step: the view differs in size");
+  next.state = n + 1;
+  foreground_.push_back(foregroundOf(next));
+  observations_.push_back(std::move(next));
+  const Observation& P = observations_[static_cast<size_t>(n)];
+  const Observation& Q = observations_.back();
+
+  StepReport report;
+  report.from_state = n;
+
+  // 1. Change sets without any object knowledge, and which model they fall on (its mask in P).
+  auto t = std::chrono::steady_clock::now();
+  const ChangeSets all = computeChangeSets(P, Q, settings_.change_sets);
+  ChangeSets raw = all;
+  keepObjectChanges(raw, P, Q, nullptr);
+  int moved = -1;
+  std::vector<Image<std::uint8_t>> old_masks(models_.size());
+  if (raw.minus.size() + raw.plus.size() >= static_cast<size_t>(settings_.min_moved_pixels)) {
+    size_t best = 0;
+    for (size_t m = 0; m < models_.size(); ++m) {
+      if (models_[m].size() == 0) continue;
+      old_masks[m] = projectedMask(models_[m], n).mask;
+      // Where it was last seen appearing counts too: a wrong pose estimate must not lose the object.
+      Image<std::uint8_t> near = partialMask(models_[m], n);
+      for (size_t i = 0; i < near.size(); ++i) near.data[i] |= old_masks[m].data[i];
+      near = dilateMask(near, 3);
+      size_t on = 0;
+      for (const std::uint32_t i : raw.minus) on += near.data[i] != 0;
+      for (const std::uint32_t i : raw.plus) on += near.data[i] != 0;
+      if (on > best) best = on, moved = static_cast<int>(m);
+    }
+    if (best < std::max<size_t>(20, (raw.minus.size() + raw.plus.size()) / 10)) moved = -1;
+  } else {
+    report.change_sets = raw;
+    report.seconds_change_sets = seconds(t);
+    report.outcome = StepOutcome::kNothingMoved;
+    for (ObjectModel& m : models_) m.addStillState();
+    moved_model_.push_back(-1);
+    if (pushed_camera) markNotMovable(*pushed_camera, n, report);
+    report.seconds_total = seconds(t0);
+    return report;
+  }
+
+  // 2. With a known model, the closer rule also takes the old points on its mask (thesis Fig. 3.2).
+  ChangeSets c = raw;
+  if (moved >= 0) {
+    // Without a mask, C+ is every closer pixel; with it, C- also takes those of them on the mask. The
+    // same as computeChangeSets(P, Q, settings, &mask), without a second pass over the image.
+    const Image<std::uint8_t>& mask = old_masks[static_cast<size_t>(moved)];
+    c = all;
+    std::vector<std::uint32_t> on_mask;
+    for (const std::uint32_t i : all.plus)
+      if (mask.data[i]) on_mask.push_back(i);
+    c.minus = unite(all.minus, on_mask);
+    keepObjectChanges(c, P, Q, &mask);
+  } else {
+    ObjectModel model("o" + std::to_string(next_id_++), 0, settings_.model);
+    for (int s = 0; s < n; ++s) model.addStillState();  // it stood still until now
+    models_.push_back(std::move(model));
+    moved = static_cast<int>(models_.size()) - 1;
+    report.new_model = true;
+  }
+  ObjectModel& model = models_[static_cast<size_t>(moved)];
+  report.model = model.id();
+  report.change_sets = c;
+
+  // 3. Enlarged change sets (end of thesis Sec. 3.2): compare with the views of earlier states in which
+  // only this object had moved since.
+  std::vector<std::uint32_t> minus = c.minus, plus = c.plus;
+  if (settings_.enlarge_change_sets && (minus.size() < static_cast<size_t>(settings_.enlarge_below) ||
+                                        plus.size() < static_cast<size_t>(settings_.enlarge_below))) {
+    // The view that adds the most, by raw counts; only its changes are then cleaned of flicker.
+    size_t best = 0;
+    ChangeSets enlarged;
+    for (int j = n - 1; j >= std::max(0, n - settings_.enlarge_states) &&
+                        (moved_model_[static_cast<size_t>(j)] == moved || moved_model_[static_cast<size_t>(j)] == -1);
+         --j) {
+      const Observation& V = observations_[static_cast<size_t>(j)];
+      ChangeSets e;
+      e.minus = closerPixels(P, V, settings_.change_sets);  // where the object stood in P, not in V
+      e.plus = closerPixels(Q, V, settings_.change_sets);   // where it stands in Q, not in V
+      const size_t gain = e.minus.size() + e.plus.size();
+      if (gain > best) {
+        best = gain;
+        report.enlarged_with = j;
+        enlarged = std::move(e);
+      }
+    }
+    if (report.enlarged_with >= 0) {
+      const size_t m = static_cast<size_t>(moved);
+      keepObjectChanges(enlarged, P, Q, m < old_masks.size() && !old_masks[m].empty() ? &old_masks[m] : nullptr);
+      minus = unite(c.minus, enlarged.minus);
+      plus = unite(c.plus, enlarged.plus);
+    }
+  }
+  report.minus = minus.size();
+  report.plus = plus.size();
+  report.seconds_change_sets = seconds(t);
+
+  // 4. Tracking: C- against Q, C+ against P (thesis Sec. 3.2), from the previous motion or identity.
+  t = std::chrono::steady_clock::now();
+  const std::vector<std::uint8_t>& use_P = foreground_[static_cast<size_t>(n)];
+  const std::vector<std::uint8_t>& use_Q = foreground_.back();
+  const ModelTransition* previous = nullptr;
+  for (const ModelTransition& tr : model.transitions())
+    if (tr.tracked) previous = &tr;
+  if (settings_.initial_from_previous && previous)
+    report.tracking = trackMotion(P, Q, minus, plus, previous->T_motion, use_P, use_Q, settings_.tracking);
+  if (!(settings_.initial_from_previous && previous) || report.tracking.status != TrackingStatus::kOk) {
+    TrackingResult from_identity = trackMotion(P, Q, minus, plus, Isometry3::Identity(), use_P, use_Q, settings_.tracking);
+    if (!(settings_.initial_from_previous && previous) || from_identity.status == TrackingStatus::kOk) {
+      from_identity.seconds += report.tracking.seconds;
+      report.tracking = std::move(from_identity);
+    }
+  }
+  report.seconds_tracking = seconds(t);
+
+  // 5. The model (thesis Eq. 3.2); every other model stood still.
+  t = std::chrono::steady_clock::now();
+  ModelTransition transition;
+  transition.from_state = n;
+  transition.T_motion = report.tracking.T_motion;
+  transition.tracked = report.tracking.status == TrackingStatus::kOk;
+  transition.minus = pick(P.cloud.points, minus);
+  transition.plus = pick(Q.cloud.points, plus);
+  const std::vector<Eigen::Vector3f> minus_normals = pick(P.normals, minus), plus_normals = pick(Q.normals, plus);
+  const std::vector<Rgb8> minus_colors = P.cloud.colors.empty() ? std::vector<Rgb8>{} : pick(P.cloud.colors, minus);
+  const std::vector<Rgb8> plus_colors = Q.cloud.colors.empty() ? std::vector<Rgb8>{} : pick(Q.cloud.colors, plus);
+  transition.minus_pixels = std::move(minus);
+  transition.plus_pixels = std::move(plus);
+  model.addTransition(std::move(transition), minus_normals, plus_normals, minus_colors, plus_colors);
+  model.movable = true;
+  for (size_t m = 0; m < models_.size(); ++m)
+    if (static_cast<int>(m) != moved) models_[m].addStillState();
+  moved_model_.push_back(moved);
+  report.outcome = StepOutcome::kMoved;
+  report.seconds_model = seconds(t);
+  report.seconds_total = seconds(t0);
+  return report;
+}
+
+/// Nothing moved although the robot pushed at `pushed`: the object there is not movable (thesis
+/// Ch. 4 intro: blocked, too heavy or part of the environment).
+void SceneTracker::markNotMovable(const Eigen::Vector3d& pushed, int state, StepReport& report) {
+  // The object nearest the push, among the models (where they stand in `state`) and the candidates
+  // of that state's view; a candidate on a model's mask is that model.
+  const Eigen::Vector3f at = pushed.cast<float>();
+  double best = settings_.max_push_distance;
+  int best_model = -1, best_candidate = -1;
+  for (size_t m = 0; m < models_.size(); ++m) {
+    const Eigen::Isometry3f T = models_[m].T_camera_obj(state).cast<float>();
+    for (const Eigen::Vector3f& p : models_[m].points()) {
+      const double d = (T * p - at).norm();
+      if (d < best) best = d, best_model = static_cast<int>(m);
+    }
+  }
+  const Observation& view = observations_[static_cast<size_t>(state)];
+  CandidateResult found;
+  if (plane_.status == PlaneFitStatus::kOk) {
+    found = findCandidates(view.cloud, plane_.plane, settings_.candidates, nullptr, &plane_.inliers);
+    for (size_t k = 0; k < found.candidates.size(); ++k)
+      for (const size_t i : found.candidates[k].pixels) {
+        const double d = (view.cloud.points[i] - at).norm();
+        if (d < best) best = d, best_candidate = static_cast<int>(k), best_model = -1;
+      }
+  }
+  if (best_candidate >= 0) {
+    const std::vector<size_t>& pixels = found.candidates[static_cast<size_t>(best_candidate)].pixels;
+    for (size_t m = 0; m < models_.size() && best_model < 0; ++m) {
+      if (models_[m].size() == 0) continue;
+      const Image<std::uint8_t> mask = projectedMask(models_[m], state).mask;
+      size_t on = 0;
+      for (const size_t i : pixels) on += mask.data[i] != 0;
+      if (2 * on > pixels.size()) best_model = static_cast<int>(m);
+    }
+    if (best_model < 0) {  // no motion segmented it: its model is the candidate as seen, marked not movable
+      ObjectModel model("o" + std::to_string(next_id_++), 0, settings_.model);
+      for (int s = 0; s <= state; ++s) model.addStillState();
+      std::vector<Eigen::Vector3f> points, normals;
+      std::vector<Rgb8> colors;
+      for (const size_t i : pixels) {
+        points.push_back(view.cloud.points[i]);
+        normals.push_back(view.normals[i]);
+        if (!view.cloud.colors.empty()) colors.push_back(view.cloud.colors[i]);
+      }
+      model.insert(state, points, normals, colors);
+      models_.push_back(std::move(model));
+      best_model = static_cast<int>(models_.size()) - 1;
+      report.new_model = true;
+    }
+  }
+  if (best_model < 0) return;
+  models_[static_cast<size_t>(best_model)].movable = false;
+  report.model = models_[static_cast<size_t>(best_model)].id();
+}
+
+}  // namespace tactex::perception

@@ -1,0 +1,416 @@
+// The scene tracker over rendered states (thesis Ch. 3): a push that moved nothing, one object moved
+// (a new model, tracked, its projected mask on the ground-truth mask), the same object pushed again
+// (the same model, a pose chain that follows the truth), several objects, and views with no data.
+
+#include <tactex/perception/scene_tracker.hpp>
+#include <tactex/sim/rgbd_sensor.hpp>
+#include <tactex_test/fixtures.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace tactex::perception {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+sim::RgbdSensorSettings sensorSettings(std::uint64_t seed) {
+  sim::RgbdSensorSettings s;
+  s.seed = seed;
+  return s;
+}
+
+/// A simulated scene whose objects the test moves by hand; every observe() renders five fresh frames
+/// (new frame indices: new temporal noise and flicker) and remembers the objects' poses of that state.
+class World {
+ public:
+  explicit World(Scene scene, std::uint64_t seed = 21) : scene_(std::move(scene)), sensor_(scene_, sensorSettings(seed)) {
+    for (const SceneObject& o : scene_.objects) poses_.push_back(o.T_world_object);
+  }
+
+  Observation observe() {
+    std::vector<RgbdFrame> frames;
+    for (int k = 0; k < 5; ++k) frames.push_back(sensor_.render(next_frame_++));
+    std::vector<const RgbdFrame*> pointers;
+    for (const RgbdFrame& f : frames) pointers.push_back(&f);
+    first_frames_.push_back(frames.front());
+    history_.push_back(poses_);
+    return perception::observe(pointers, sensor_.camera(), static_cast<int>(history_.size()) - 1);
+  }
+
+  /// Turns object k by yaw_deg about its vertical axis and moves it by (dx, dy) on the table.
+  void push(size_t k, double dx, double dy, double yaw_deg) {
+    Isometry3& T = poses_[k];
+    T.linear() = Eigen::AngleAxisd(yaw_deg * kDeg, Vec3::UnitZ()).toRotationMatrix() * T.linear();
+    T.translation() += Vec3(dx, dy, 0.0);
+    sensor_.setObjectPoses(poses_);
+  }
+
+  const Scene& scene() const { return scene_; }
+  const PinholeCamera& camera() const { return sensor_.camera(); }
+  /// Ground truth of state s: object k's pose, its camera-frame motion since state `from`, its mask.
+  const Isometry3& pose(int s, size_t k) const { return history_.at(static_cast<size_t>(s))[k]; }
+  Isometry3 cameraMotion(int from, int to, size_t k) const {
+    const Isometry3& T_wc = camera().T_world_camera;
+    return T_wc.inverse() * pose(to, k) * pose(from, k).inverse() * T_wc;
+  }
+  Vec3 centroidCamera(int s, size_t k) const {
+    return camera().T_world_camera.inverse() * pose(s, k) * objectCentroid(scene_.objects[k]);
+  }
+  Image<std::uint8_t> truthMask(int s, size_t k) const {
+    const RgbdFrame& f = first_frames_.at(static_cast<size_t>(s));
+    Image<std::uint8_t> m(f.width(), f.height(), 0);
+    for (size_t i = 0; i < m.size(); ++i) m.data[i] = f.instance.data[i] == scene_.objects[k].mask_value;
+    return m;
+  }
+
+ private:
+  Scene scene_;
+  sim::RgbdSensor sensor_;
+  std::vector<Isometry3> poses_;
+  std::vector<std::vector<Isometry3>> history_;
+  std::vector<RgbdFrame> first_frames_;
+  std::uint64_t next_frame_ = 0;
+};
+
+double iou(const Image<std::uint8_t>& a, const Image<std::uint8_t>& b) {
+  size_t both = 0, either = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    both += a.data[i] && b.data[i];
+    either += a.data[i] || b.data[i];
+  }
+  return either ? static_cast<double>(both) / static_cast<double>(either) : 0.0;
+}
+
+struct Error {
+  double mm = 0.0, deg = 0.0;
+};
+
+Error poseError(const Isometry3& T, const Isometry3& T_true, const Vec3& at) {
+  return {(T * at - T_true * at).norm() * 1e3, rotationAngle(T.linear(), T_true.linear()) / kDeg};
+}
+
+/// Model motion from state `from` to `to` per its pose chain.
+Isometry3 modelMotion(const ObjectModel& m, int from, int to) { return m.T_camera_obj(to) * m.T_camera_obj(from).inverse(); }
+
+const ObjectModel* findModel(const SceneTracker& tracker, const std::string& id) {
+  for (const ObjectModel& m : tracker.models())
+    if (m.id() == id) return &m;
+  return nullptr;
+}
+
+/// The middle of the box's face towards the robot (-y), camera frame: where a push would touch it.
+Eigen::Vector3d frontFace(const World& world, size_t k, int state) {
+  const SceneObject& o = world.scene().objects[k];
+  const Vec3 face(0.0, -0.5 * o.shape.size.y(), 0.5 * o.shape.size.z());
+  return world.camera().T_world_camera.inverse() * world.pose(state, k) * face;
+}
+
+std::string describe(const StepReport& r) {
+  std::ostringstream out;
+  out << toString(r.outcome) << " model '" << r.model << "'" << (r.new_model ? " (new)" : "") << ", |C-| " << r.minus
+      << ", |C+| " << r.plus << ", enlarged with " << r.enlarged_with << ", tracking " << toString(r.tracking.status)
+      << " (check " << toString(r.tracking.check) << ", fitness " << r.tracking.fitness << ", loop "
+      << r.tracking.inverse_translation * 1e3 << " mm / " << r.tracking.inverse_rotation_deg << " deg, normal displacement " << r.tracking.inverse_displacement * 1e3 << " mm), " << r.seconds_total
+      << " s";
+  return out.str();
+}
+
+const Eigen::Vector3d kBox{0.10, 0.07, 0.12};
+
+/// The 10 x 7 x 12 cm box turned by 35 deg: top and two sides in view, so its motion is well
+/// conditioned for ICP (tracking_test.cpp).
+Scene threeFaceBox(SensorSpec::Noise noise) {
+  Scene scene = test::singleBoxScene(kBox);
+  scene.objects[0].T_world_object = fromPose2({0.0, 0.0, 35.0 * kDeg}, 0.5 * kBox.z());
+  scene.sensor.noise = noise;
+  return scene;
+}
+
+const char* name(SensorSpec::Noise noise) { return noise == SensorSpec::Noise::kNone ? "noise-free" : "Kinect noise"; }
+
+TEST(SceneTracker, APushThatMovedNothingMarksThePushedObjectNotMovable) {
+  World world(test::singleBoxScene(kBox));
+  SceneTracker tracker(world.camera());
+  ASSERT_EQ(tracker.start(world.observe()).status, PlaneFitStatus::kOk);
+  ASSERT_EQ(tracker.candidates().candidates.size(), 1u);
+  const StepReport r = tracker.step(world.observe(), frontFace(world, 0, 0));  // the same scene, new noise
+  std::cout << "[ measured ] no motion: " << describe(r) << ", raw |C-| " << r.change_sets.minus.size() << ", |C+| "
+            << r.change_sets.plus.size() << "\n";
+  EXPECT_EQ(r.outcome, StepOutcome::kNothingMoved) << describe(r);
+  EXPECT_LT(r.change_sets.minus.size() + r.change_sets.plus.size(), 150u) << "noise alone makes no change set";
+  ASSERT_EQ(tracker.models().size(), 1u);
+  const ObjectModel& m = tracker.models()[0];
+  EXPECT_EQ(r.model, m.id());
+  EXPECT_TRUE(r.new_model);
+  EXPECT_FALSE(m.movable);
+  EXPECT_GT(m.size(), 500u) << "its model is the candidate as seen (no motion segmented it)";
+  EXPECT_EQ(m.lastState(), 1);
+  const std::string id = m.id();  // (m may dangle once the tracker adds a model)
+  // Pushed again, still nothing: the same model, not a second one for the same box.
+  const StepReport again = tracker.step(world.observe(), frontFace(world, 0, 0));
+  EXPECT_EQ(again.outcome, StepOutcome::kNothingMoved);
+  EXPECT_NE(again.model, "") << "the box was not found at the second push";
+  EXPECT_EQ(tracker.models().size(), 1u) << "a second push at the same immovable box made a second model '" << again.model
+                                         << "'";
+  EXPECT_EQ(again.model, id);
+  for (const ObjectModel& each : tracker.models()) EXPECT_EQ(each.lastState(), 2) << each.id();
+}
+
+TEST(SceneTracker, NothingMovedWithoutAPushOrAwayFromObjectsMarksNothing) {
+  World world(test::singleBoxScene(kBox));
+  SceneTracker tracker(world.camera());
+  tracker.start(world.observe());
+  const StepReport r = tracker.step(world.observe());
+  EXPECT_EQ(r.outcome, StepOutcome::kNothingMoved);
+  EXPECT_EQ(r.model, "");
+  EXPECT_TRUE(tracker.models().empty());
+  // A push on the empty table 30 cm from the box.
+  const Eigen::Vector3d table = world.camera().T_world_camera.inverse() * Vec3(0.3, -0.15, 0.0);
+  const StepReport s = tracker.step(world.observe(), table);
+  EXPECT_EQ(s.outcome, StepOutcome::kNothingMoved);
+  EXPECT_EQ(s.model, "");
+  EXPECT_TRUE(tracker.models().empty());
+  EXPECT_EQ(tracker.observations().size(), 3u);
+}
+
+void oneMovedObject(SensorSpec::Noise noise) {
+  World world(threeFaceBox(noise));
+  SceneTracker tracker(world.camera());
+  tracker.start(world.observe());
+  world.push(0, 0.04, 0.0, 10.0);
+  const StepReport r = tracker.step(world.observe(), frontFace(world, 0, 0));
+  ASSERT_EQ(r.outcome, StepOutcome::kMoved) << describe(r);
+  EXPECT_TRUE(r.new_model);
+  ASSERT_EQ(tracker.models().size(), 1u);
+  const ObjectModel& m = tracker.models()[0];
+  EXPECT_EQ(r.model, m.id());
+  EXPECT_TRUE(m.movable);
+  EXPECT_EQ(r.tracking.status, TrackingStatus::kOk) << describe(r);
+  const Error e = poseError(modelMotion(m, 0, 1), world.cameraMotion(0, 1, 0), world.centroidCamera(0, 0));
+  const ProjectedMask p1 = tracker.projectedMask(m, 1), p0 = tracker.projectedMask(m, 0);
+  const double iou1 = iou(p1.mask, world.truthMask(1, 0)), iou0 = iou(p0.mask, world.truthMask(0, 0));
+  std::cout << "[ measured ] " << name(noise) << ", one push: " << describe(r) << "; motion error " << e.mm << " mm, " << e.deg << " deg; model "
+            << m.size() << " points; IoU of the projected mask " << iou1 << " (new state), " << iou0
+            << " (old state); partial mask " << iou(tracker.partialMask(m, 1), world.truthMask(1, 0)) << "\n";
+  EXPECT_LE(e.mm, 3.0);
+  EXPECT_LE(e.deg, 1.0);
+  EXPECT_GT(m.size(), 300u);
+  EXPECT_GE(iou1, 0.5);
+  EXPECT_GE(iou0, 0.5);
+  // Every model point stands on the box where the pose chain says (within 1 cm of its surface box).
+  const SceneObject& box = world.scene().objects[0];
+  size_t off = 0;
+  for (const Eigen::Vector3f& p : m.points()) {
+    for (int s = 0; s <= 1; ++s) {
+      const Vec3 in_box = world.pose(s, 0).inverse() * world.camera().T_world_camera * (m.T_camera_obj(s) * p.cast<double>());
+      off += (in_box.cwiseAbs() - 0.5 * box.shape.size).maxCoeff() > 0.01;
+    }
+  }
+  EXPECT_LE(off, m.size() / 50) << off << " of " << 2 * m.size() << " placed model points are off the box";
+  ASSERT_EQ(tracker.foreground(1).size(), static_cast<size_t>(world.camera().K.width * world.camera().K.height));
+}
+
+TEST(SceneTracker, OneMovedObjectBecomesATrackedModelWhoseProjectionIsItsMask) { oneMovedObject(SensorSpec::Noise::kKinect); }
+TEST(SceneTracker, OneMovedObjectBecomesATrackedModelWhoseProjectionIsItsMaskNoiseFree) {
+  oneMovedObject(SensorSpec::Noise::kNone);
+}
+
+void twoPushes(SensorSpec::Noise noise) {
+  World world(threeFaceBox(noise));
+  SceneTracker tracker(world.camera());
+  tracker.start(world.observe());
+  world.push(0, 0.04, 0.0, 10.0);
+  const StepReport first = tracker.step(world.observe());
+  ASSERT_EQ(first.outcome, StepOutcome::kMoved) << describe(first);
+  const size_t after_one = tracker.models().at(0).size();
+  world.push(0, -0.01, 0.04, -12.0);
+  const StepReport second = tracker.step(world.observe());
+  std::cout << "[ measured ] " << name(noise) << ", second push: " << describe(second) << "\n";
+  ASSERT_EQ(second.outcome, StepOutcome::kMoved) << describe(second);
+  EXPECT_EQ(second.model, first.model);
+  EXPECT_FALSE(second.new_model);
+  ASSERT_EQ(tracker.models().size(), 1u);
+  const ObjectModel& m = tracker.models()[0];
+  EXPECT_EQ(second.tracking.status, TrackingStatus::kOk) << describe(second);
+  EXPECT_EQ(m.lastState(), 2);
+  EXPECT_GT(m.size(), after_one) << "the second push adds what the first did not see";
+  const Vec3 c0 = world.centroidCamera(0, 0);
+  const Error e1 = poseError(modelMotion(m, 0, 1), world.cameraMotion(0, 1, 0), c0);
+  const Error e12 = poseError(modelMotion(m, 1, 2), world.cameraMotion(1, 2, 0), world.centroidCamera(1, 0));
+  const Error e2 = poseError(modelMotion(m, 0, 2), world.cameraMotion(0, 2, 0), c0);
+  const double iou2 = iou(tracker.projectedMask(m, 2).mask, world.truthMask(2, 0));
+  std::cout << "[ measured ] " << name(noise) << ", pose chain error: state 1 " << e1.mm << " mm / " << e1.deg << " deg, step 1->2 " << e12.mm
+            << " mm / " << e12.deg << " deg, state 2 " << e2.mm << " mm / " << e2.deg << " deg; model " << after_one
+            << " -> " << m.size() << " points; IoU state 2 " << iou2 << ", state 1 "
+            << iou(tracker.projectedMask(m, 1).mask, world.truthMask(1, 0)) << ", state 0 "
+            << iou(tracker.projectedMask(m, 0).mask, world.truthMask(0, 0)) << "\n";
+  EXPECT_LE(e1.mm, 3.0);
+  EXPECT_LE(e1.deg, 1.0);
+  EXPECT_LE(e12.mm, 3.0);
+  EXPECT_LE(e12.deg, 1.0);
+  EXPECT_LE(e2.mm, 6.0) << "two steps of at most 3 mm";
+  EXPECT_LE(e2.deg, 2.0);
+  EXPECT_GE(iou2, 0.5);
+}
+
+TEST(SceneTracker, TwoPushesOfTheSameObjectGrowOneModelAlongTheTruePoses) { twoPushes(SensorSpec::Noise::kKinect); }
+TEST(SceneTracker, TwoPushesOfTheSameObjectGrowOneModelAlongTheTruePosesNoiseFree) { twoPushes(SensorSpec::Noise::kNone); }
+
+/// Share of the projected pixels that are on the object (the model must not bleed onto others).
+double precision(const Image<std::uint8_t>& projected, const Image<std::uint8_t>& truth) {
+  size_t on = 0, all = 0;
+  for (size_t i = 0; i < projected.size(); ++i) {
+    all += projected.data[i] != 0;
+    on += projected.data[i] && truth.data[i];
+  }
+  return all ? static_cast<double>(on) / static_cast<double>(all) : 0.0;
+}
+
+void defaultScenePushes(SensorSpec::Noise noise) {
+  // The book (a flat box), the can (a cylinder: its yaw is unobservable, only its axis is compared) and
+  // the book again. The book is 4 cm thin: its yaw is held only by its low sides, so under noise the
+  // rotation bound is 2 deg (noise-free 0.2 deg). After one push a model holds only the change sets
+  // (Eq. 3.2): a large object moved by less than its size misses its unchanged middle, so IoU >= 0.5
+  // is asked from its second push on; the projection must be on the object from the first.
+  Scene scene = test::defaultScene();
+  scene.sensor.noise = noise;
+  const bool noisy = noise == SensorSpec::Noise::kKinect;
+  World world(scene);
+  ASSERT_EQ(world.scene().objects[0].id, "book");
+  ASSERT_EQ(world.scene().objects[2].id, "can");
+  SceneTracker tracker(world.camera());
+  ASSERT_EQ(tracker.start(world.observe()).status, PlaneFitStatus::kOk);
+  struct Step {
+    size_t object;
+    double dx, dy, yaw_deg;
+  };
+  const Step steps[] = {{0, 0.04, 0.0, 10.0}, {2, -0.03, -0.03, 0.0}, {0, 0.0, -0.04, -10.0}};
+  std::vector<std::string> model_of(world.scene().objects.size());
+  int state = 0;
+  for (const Step& s : steps) {
+    world.push(s.object, s.dx, s.dy, s.yaw_deg);
+    const StepReport r = tracker.step(world.observe());
+    ++state;
+    const SceneObject& object = world.scene().objects[s.object];
+    const std::string& id = object.id;
+    ASSERT_EQ(r.outcome, StepOutcome::kMoved) << id << ": " << describe(r);
+    // The can is symmetric: its backward match (the inverse check) may turn about the axis and fail
+    // the check although the motion is right; the closing note reports this. Its error is checked below.
+    if (!object.symmetric) {
+      EXPECT_EQ(r.tracking.status, TrackingStatus::kOk) << id << ": " << describe(r);
+    }
+    const bool first_push = model_of[s.object].empty();
+    if (first_push) {
+      EXPECT_TRUE(r.new_model) << id;
+      for (const std::string& other : model_of) EXPECT_NE(other, r.model) << id << " was given another object's model";
+      model_of[s.object] = r.model;
+    } else {
+      EXPECT_FALSE(r.new_model) << id;
+      EXPECT_EQ(r.model, model_of[s.object]) << id;
+    }
+    const ObjectModel* m = findModel(tracker, r.model);
+    ASSERT_NE(m, nullptr);
+    const Isometry3 T = modelMotion(*m, state - 1, state), T_true = world.cameraMotion(state - 1, state, s.object);
+    Error e = poseError(T, T_true, world.centroidCamera(state - 1, s.object));
+    if (object.symmetric) {  // the tilt of its axis only
+      const Vec3 axis = world.camera().T_world_camera.linear().transpose() * world.pose(state - 1, s.object).linear() * Vec3::UnitZ();
+      e.deg = std::acos(std::min(1.0, (T.linear() * axis).dot(T_true.linear() * axis))) / kDeg;
+    }
+    const Image<std::uint8_t> projected = tracker.projectedMask(*m, state).mask, truth = world.truthMask(state, s.object);
+    const double overlap = iou(projected, truth), on_object = precision(projected, truth);
+    std::cout << "[ measured ] " << name(noise) << ", default scene, " << id << ": " << describe(r) << "; error " << e.mm
+              << " mm, " << e.deg << " deg; IoU " << overlap << ", precision " << on_object << "\n";
+    EXPECT_LE(e.mm, noisy ? 3.0 : 1.0) << id;
+    EXPECT_LE(e.deg, noisy ? 2.0 : 0.2) << id;
+    EXPECT_GE(on_object, 0.9) << id;
+    if (!first_push) {
+      EXPECT_GE(overlap, 0.5) << id;
+    }
+  }
+  EXPECT_EQ(tracker.models().size(), 2u);
+  for (const ObjectModel& m : tracker.models()) EXPECT_EQ(m.lastState(), state) << m.id();
+}
+
+TEST(SceneTracker, EachPushedObjectOfTheDefaultSceneGetsItsOwnModel) { defaultScenePushes(SensorSpec::Noise::kKinect); }
+TEST(SceneTracker, EachPushedObjectOfTheDefaultSceneGetsItsOwnModelNoiseFree) { defaultScenePushes(SensorSpec::Noise::kNone); }
+
+Observation blank(const PinholeCamera& camera, int state) {
+  RgbdFrame f;
+  f.depth = Image<float>(camera.K.width, camera.K.height, 0.0f);
+  f.status = Image<DepthStatus>(camera.K.width, camera.K.height, DepthStatus::kNoMeasurement);
+  f.color = Image<Rgb8>(camera.K.width, camera.K.height);
+  return observe({&f}, camera, state);
+}
+
+TEST(SceneTracker, EmptyAndAllInvalidViewsDoNotCrash) {
+  const Scene scene = test::singleBoxScene(kBox);
+  {
+    SceneTracker tracker(scene.camera);
+    EXPECT_NE(tracker.start(blank(scene.camera, 0)).status, PlaneFitStatus::kOk);
+    const Eigen::Vector3d somewhere(0.0, 0.0, 1.0);
+    StepReport r = tracker.step(blank(scene.camera, 1), somewhere);
+    EXPECT_EQ(r.outcome, StepOutcome::kNothingMoved);
+    EXPECT_TRUE(tracker.models().empty());
+    // Then a real view: compared with nothing, still nothing moved.
+    World world(scene);
+    r = tracker.step(world.observe(), somewhere);
+    EXPECT_EQ(r.outcome, StepOutcome::kNothingMoved);
+    EXPECT_EQ(r.change_sets.compared, 0u);
+    r = tracker.step(blank(scene.camera, 3));
+    EXPECT_EQ(r.outcome, StepOutcome::kNothingMoved);
+  }
+  {
+    SceneTracker tracker(scene.camera);
+    tracker.start(Observation{});
+    const StepReport r = tracker.step(Observation{}, Eigen::Vector3d(0.0, 0.0, 1.0));
+    EXPECT_EQ(r.outcome, StepOutcome::kNothingMoved);
+  }
+  {
+    // A model exists, then the views go blank: nothing moved, the model stands still.
+    World world(scene);
+    SceneTracker tracker(world.camera());
+    tracker.start(world.observe());
+    world.push(0, 0.04, 0.0, 10.0);
+    ASSERT_EQ(tracker.step(world.observe()).outcome, StepOutcome::kMoved);
+    const StepReport r = tracker.step(blank(scene.camera, 2), frontFace(world, 0, 1));
+    EXPECT_EQ(r.outcome, StepOutcome::kNothingMoved);
+    ASSERT_EQ(tracker.models().size(), 1u);
+    EXPECT_EQ(tracker.models()[0].lastState(), 2);
+    EXPECT_TRUE(tracker.models()[0].T_camera_obj(2).isApprox(tracker.models()[0].T_camera_obj(1)));
+    const ProjectedMask p = tracker.projectedMask(tracker.models()[0], 2);  // against a view without depth
+    EXPECT_GT(p.pixels, 0u);
+  }
+}
+
+TEST(SceneTracker, MisuseThrowsAndLeavesTheTrackerUsable) {
+  World world(test::singleBoxScene(kBox));
+  SceneTracker tracker(world.camera());
+  EXPECT_THROW(tracker.step(world.observe()), std::logic_error);
+  tracker.start(world.observe());
+  EXPECT_THROW(tracker.start(world.observe()), std::logic_error);
+  // A view of another size is refused ...
+  PinholeCamera small = world.camera();
+  small.K.width = 320;
+  small.K.height = 240;
+  EXPECT_THROW(tracker.step(blank(small, 1)), std::invalid_argument);
+  // ... and leaves the tracker as it was: the next push is tracked against the first view.
+  EXPECT_EQ(tracker.observations().size(), 1u) << "the refused view was kept";
+  world.push(0, 0.04, 0.0, 10.0);
+  StepReport r;
+  EXPECT_NO_THROW(r = tracker.step(world.observe()));
+  EXPECT_EQ(r.outcome, StepOutcome::kMoved) << describe(r);
+  EXPECT_EQ(r.from_state, 0);
+  SceneTrackerSettings bad;
+  bad.min_moved_pixels = 0;
+  EXPECT_THROW(SceneTracker(world.camera(), bad), std::invalid_argument);
+  bad = {};
+  bad.tracking.min_points = 1;
+  EXPECT_THROW(SceneTracker(world.camera(), bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tactex::perception
