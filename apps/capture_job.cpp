@@ -32,6 +32,17 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 }  // namespace
 
 CaptureSummary runCapture(const Scene& scene, std::vector<PushAction> actions, const CaptureOptions& options) {
+  if (actions.empty()) return runCapture(scene, NextPush{}, options);
+  return runCapture(
+      scene,
+      [&actions](int k, const std::vector<Isometry3>&) -> std::optional<PushAction> {
+        if (static_cast<size_t>(k) >= actions.size()) return std::nullopt;
+        return actions[static_cast<size_t>(k)];
+      },
+      options);
+}
+
+CaptureSummary runCapture(const Scene& scene, const NextPush& next, const CaptureOptions& options) {
   const auto t0 = Clock::now();
   if (const std::string problem = options.validate(); !problem.empty()) throw InputError(problem);
 
@@ -40,7 +51,7 @@ CaptureSummary runCapture(const Scene& scene, std::vector<PushAction> actions, c
   sim::RgbdSensor sensor(scene, settings);
   std::unique_ptr<sim::PhysicsWorld> physics;
   CaptureSummary summary;
-  if (!actions.empty()) {
+  if (next) {
     const auto p0 = Clock::now();
     physics = std::make_unique<sim::PhysicsWorld>(scene);  // objects settle on the table first
     summary.seconds_physics += since(p0);
@@ -86,20 +97,24 @@ CaptureSummary runCapture(const Scene& scene, std::vector<PushAction> actions, c
     for (const SceneObject& object : scene.objects) T_world_objects.push_back(object.T_world_object);
   renderState(0, T_world_objects);
 
-  for (size_t k = 0; k < actions.size(); ++k) {
+  int k = 0;
+  for (std::optional<PushAction> action; next && (action = next(k, T_world_objects)); ++k) {
+    if (const std::string problem = checkAction(*action, scene); !problem.empty())
+      throw InputError("push " + std::to_string(k) + ": " + problem);
     const auto p0 = Clock::now();
-    const sim::PushOutcome outcome = physics->execute(actions[k]);
+    const sim::PushOutcome outcome = physics->execute(*action);
     summary.seconds_physics += since(p0);
     summary.seconds_simulated += outcome.simulated_seconds;
-    actions[k].executed = true;
-    actions[k].status = outcome.status;
-    actions[k].gripper_path = outcome.gripper_path;
+    action->executed = true;
+    action->status = outcome.status;
+    action->gripper_path = outcome.gripper_path;
     summary.statuses.push_back(outcome.status);
     summary.details.push_back(outcome.detail);
-    writer.addAction(toCaptureAction(actions[k], static_cast<int>(k)));
-    renderState(static_cast<int>(k) + 1, outcome.poses_after);
+    writer.addAction(toCaptureAction(*action, k));
+    T_world_objects = outcome.poses_after;
+    renderState(k + 1, T_world_objects);
   }
-  summary.states = static_cast<int>(actions.size()) + 1;
+  summary.states = k + 1;
   writer.setGroundTruthPoses(poses);
   if (sheet.size() > 1) writePngRgb(contactSheet(sheet, 3, 2), (preview / "states.png").string());
   writer.commit();

@@ -6,6 +6,8 @@
 #include <tactex/models/scene.hpp>
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +37,14 @@ struct CaptureSummary {
 /// capture (frames, actions with how they went, ground-truth poses per state) and preview/ PNGs.
 /// `actions` must have passed checkActions() against `scene`.
 CaptureSummary runCapture(const Scene& scene, std::vector<PushAction> actions, const CaptureOptions& options);
+
+/// The push after state k, given the objects' true poses in that state (scene order); nullopt ends
+/// the capture. Evaluation scripts use it to aim pushes at where the objects really are.
+using NextPush = std::function<std::optional<PushAction>(int k, const std::vector<Isometry3>& T_world_objects)>;
+
+/// The same with pushes chosen one at a time (closed loop over the simulator's true state). Each
+/// action is checked with checkAction (InputError when it fails) before it runs.
+CaptureSummary runCapture(const Scene& scene, const NextPush& next, const CaptureOptions& options);
 
 /// Texts of configs/scenes/tabletop.yaml and configs/actions/tabletop_demo.yaml, embedded at build time.
 const std::string& embeddedDefaultScene();

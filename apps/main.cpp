@@ -4,6 +4,8 @@
 #include "import_job.hpp"
 #include "inspect_job.hpp"
 #include "perception_eval.hpp"
+#include "track_job.hpp"
+#include "tracking_eval.hpp"
 
 #include <tactex/models/action_io.hpp>
 #include <tactex/models/error.hpp>
@@ -11,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -43,6 +46,24 @@ void addImportOptions(CLI::App* cmd, tactex::ImportOptions& options, const std::
   cmd->add_option("--out", options.out, "Output capture folder (replaced when complete)")->required();
   cmd->add_flag("--same-state", options.same_state,
                 "The inputs show one static scene state (default: one state per " + unit + ")");
+}
+
+/// The tracker's settings that `track` and `eval-tracking` expose (the same struct YAML would fill).
+void addTrackerOptions(CLI::App* cmd, tactex::perception::SceneTrackerSettings& ts) {
+  cmd->add_flag("--color-changes", ts.change_sets.use_color, "Equal depth but changed colour also counts (thesis Sec. 3.1)");
+  cmd->add_option("--tau-sigmas", ts.change_sets.tau_sigmas, "Depth change threshold in sensor sigmas")->capture_default_str();
+  cmd->add_option("--voxel", ts.model.voxel, "Model voxel (m)")->capture_default_str();
+  cmd->add_flag("!--no-enlarge", ts.enlarge_change_sets, "Do not enlarge change sets with earlier states' views");
+  cmd->add_flag("!--from-identity", ts.initial_from_previous, "Start ICP from identity, not the previous motion");
+  cmd->add_option("--coarse-distances", ts.tracking.coarse_distances, "ICP coarse stages (m, nearest neighbours)")
+      ->capture_default_str();
+  cmd->add_option("--fine-distances", ts.tracking.fine_distances, "ICP fine stages (m, projective)")->capture_default_str();
+  cmd->add_option("--fine-window", ts.tracking.fine_window, "Projective association window half-size (px)")
+      ->capture_default_str();
+  cmd->add_option("--fine-max-points", ts.tracking.fine_max_points, "Source points in the fine stages at most")
+      ->capture_default_str();
+  cmd->add_option("--icp-iterations", ts.tracking.icp.max_iterations, "ICP iterations per stage at most")->capture_default_str();
+  cmd->add_flag("!--no-average", ts.tracking.average_directions, "Keep the forward motion; do not average it with the check's");
 }
 
 }  // namespace
@@ -100,6 +121,31 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--frames", eval.frames, "Frames per scene")->capture_default_str();
   eval_cmd->add_option("--seed", eval.seed, "Seed of arrangements and noise")->capture_default_str();
 
+  tactex::TrackOptions track;
+  auto* track_cmd = app.add_subcommand(
+      "track", "Change sets, ICP tracking, object models and segmentation over every state of a capture");
+  track_cmd->add_option("capture", track.capture, "Capture folder")->required();
+  track_cmd->add_option("--out", track.out, "Output folder (replaced when complete)")->required();
+  track_cmd->add_option("--scene", track.scene, "Scene file: true centroids for the tracking error");
+  track_cmd->add_flag("!--no-grabcut", track.grabcut, "Do not refine the final masks with GrabCut");
+  track_cmd->add_flag("!--no-pictures", track.pictures, "Write only track.json and the models");
+  addTrackerOptions(track_cmd, track.tracker);
+
+  tactex::TrackingEvalOptions track_eval;
+  if (const char* data = std::getenv("TACTEX_DATA_DIR")) track_eval.data_dir = data;
+  auto* track_eval_cmd = app.add_subcommand(
+      "eval-tracking", "Scripted pushes of the default scene and of YCB objects: change-set, tracking and segmentation figures");
+  track_eval_cmd->add_option("--seeds", track_eval.seeds, "Noise seeds per scene")->capture_default_str();
+  track_eval_cmd->add_option("--seed", track_eval.seed, "First seed")->capture_default_str();
+  track_eval_cmd->add_option("--pushes", track_eval.pushes, "Scripted pushes per object")->capture_default_str();
+  track_eval_cmd->add_option("--frames", track_eval.frames, "Frames per state")->capture_default_str();
+  track_eval_cmd->add_option("--data-dir", track_eval.data_dir, "Data folder with objects/ycb (default: $TACTEX_DATA_DIR)");
+  track_eval_cmd->add_flag("!--no-default-scene", track_eval.default_scene, "Skip the default scene");
+  track_eval_cmd->add_flag("!--no-ycb", track_eval.ycb, "Skip the YCB objects");
+  track_eval_cmd->add_flag("!--no-color-variant", track_eval.color_variant, "Skip scoring with colour changes");
+  addTrackerOptions(track_eval_cmd, track_eval.tracker);
+  track_eval_cmd->add_option("--work", track_eval.work, "Keep every run's capture in this folder (default: a temporary one, removed)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -109,7 +155,7 @@ int main(int argc, char** argv) {
   try {
     if (*render_cmd) {
       const tactex::Scene scene = tactex::loadScene(scene_path);
-      printSummary(render.out, tactex::runCapture(scene, {}, render));
+      printSummary(render.out, tactex::runCapture(scene, std::vector<tactex::PushAction>{}, render));
     } else if (*simulate_cmd) {
       const tactex::Scene scene = tactex::loadScene(scene_path);
       auto actions = tactex::loadActions(actions_path, scene);  // every action checked before anything runs
@@ -128,6 +174,24 @@ int main(int argc, char** argv) {
                 << ", cy " << s.cy << ")\n";
     } else if (*eval_cmd) {
       return tactex::evaluatePerception(eval);
+    } else if (*track_eval_cmd) {
+      return tactex::evaluateTracking(track_eval);
+    } else if (*track_cmd) {
+      const tactex::TrackSummary s = tactex::trackCapture(track);
+      for (const tactex::perception::StepReport& r : s.steps)
+        std::cout << "state " << r.from_state << " -> " << r.from_state + 1 << ": " << tactex::perception::toString(r.outcome)
+                  << (r.model.empty() ? "" : " " + r.model) << ", C- " << r.minus << ", C+ " << r.plus << ", tracking "
+                  << tactex::perception::toString(r.tracking.status) << " (" << r.seconds_total * 1e3 << " ms)\n";
+      for (const tactex::TrackedModelSummary& m : s.models) {
+        std::cout << "model " << m.id << (m.truth.empty() ? "" : " = " + m.truth) << (m.movable ? "" : " (not movable)")
+                  << ": " << m.tracked << "/" << m.pushes << " pushes tracked";
+        if (!m.translation_errors.empty())
+          std::cout << ", last error " << m.translation_errors.back() * 1e3 << " mm / " << m.rotation_errors_deg.back() << " deg";
+        if (m.final_recall >= 0)
+          std::cout << ", final recall " << m.final_recall << ", false positives " << m.final_false_positive_rate;
+        std::cout << "\n";
+      }
+      std::cout << "  wrote " << track.out << "/ (track.json, models/, pictures) in " << s.seconds_total << " s\n";
     } else if (*inspect_cmd) {
       const tactex::InspectSummary s = tactex::inspectCapture(inspect);
       std::cout << "plane: " << s.plane_status << ", " << s.candidates << " candidate(s), initial push: " << s.push_status;

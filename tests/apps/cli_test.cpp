@@ -29,7 +29,7 @@ std::string readFile(const fs::path& path) {
 }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"render", "simulate", "demo", "inspect", "eval-perception"}) {
+  for (const char* sub : {"render", "simulate", "demo", "inspect", "eval-perception", "track", "eval-tracking"}) {
     const CommandResult run = tactex(std::string(sub) + " --help");
     EXPECT_EQ(run.exit_code, 0) << sub;
     EXPECT_NE(run.output.find("Usage:"), std::string::npos) << sub << ": " << run.output;

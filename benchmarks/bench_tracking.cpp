@@ -1,0 +1,100 @@
+// One push step of the change-set tracker at 640 x 480, single thread (issue "Change sets"): change
+// sets, tracking (C- -> Q and the C+ -> P check), the model update and the projection of the model
+// into the new state. The default scene (simulated Kinect, 5 frames per state) with the can moved by
+// a known planar motion: once as a first push (a new model), once as a second push of a known model
+// (change sets enlarged with the earlier view).
+//
+//   build/benchmarks/tactex_bench_tracking --benchmark_repetitions=5
+
+#include <tactex/perception/scene_tracker.hpp>
+#include <tactex/sim/rgbd_sensor.hpp>
+#include <tactex_test/fixtures.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+
+namespace {
+
+using namespace tactex;
+
+struct States {
+  Scene scene = test::defaultScene();
+  std::vector<perception::Observation> views;  // the can at rest, moved once, moved twice
+  States() {
+    sim::RgbdSensorSettings settings;
+    settings.seed = 5;
+    sim::RgbdSensor sensor(scene, settings);
+    std::vector<Isometry3> poses;
+    for (const SceneObject& o : scene.objects) poses.push_back(o.T_world_object);
+    size_t can = 0;
+    while (scene.objects[can].id != "can") ++can;
+    const std::vector<Pose2> motions = {{0.0, 0.0, 0.0}, {0.06, 0.0, 0.15}, {0.06, 0.05, 0.3}};
+    std::uint64_t frame = 0;
+    for (size_t s = 0; s < motions.size(); ++s) {
+      poses[can] = fromPose2(motions[s], 0.0) * scene.objects[can].T_world_object;
+      sensor.setObjectPoses(poses);
+      std::vector<RgbdFrame> frames;
+      for (int k = 0; k < 5; ++k) frames.push_back(sensor.render(frame++));
+      std::vector<const RgbdFrame*> pointers;
+      for (const RgbdFrame& f : frames) pointers.push_back(&f);
+      views.push_back(perception::observe(pointers, scene.camera, static_cast<int>(s)));
+    }
+  }
+};
+
+const States& states() {
+  static const States s;
+  return s;
+}
+
+/// Times tracker.step(views[last]) plus the projection of the moved model, after the earlier steps.
+void pushStep(benchmark::State& bench, size_t last) {
+  const States& s = states();
+  size_t moved = 0, minus = 0;
+  double change_ms = 0.0, tracking_ms = 0.0, model_ms = 0.0, projection_ms = 0.0;
+  for (auto _ : bench) {
+    bench.PauseTiming();
+    perception::SceneTracker tracker(s.scene.camera);
+    tracker.start(s.views[0]);
+    for (size_t k = 1; k < last; ++k) tracker.step(s.views[k]);
+    perception::Observation next = s.views[last];
+    bench.ResumeTiming();
+    const perception::StepReport report = tracker.step(std::move(next));
+    if (report.outcome == perception::StepOutcome::kMoved) {
+      const perception::ObjectModel* model = nullptr;
+      for (const perception::ObjectModel& m : tracker.models())
+        if (m.id() == report.model) model = &m;
+      const auto t0 = std::chrono::steady_clock::now();
+      const perception::ProjectedMask mask = tracker.projectedMask(*model, static_cast<int>(last));
+      projection_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      benchmark::DoNotOptimize(mask.pixels);
+      change_ms += report.seconds_change_sets * 1e3;
+      tracking_ms += report.seconds_tracking * 1e3;
+      model_ms += report.seconds_model * 1e3;
+      moved += report.tracking.status == perception::TrackingStatus::kOk;
+      minus = report.minus;
+    }
+  }
+  bench.counters["tracked_ok"] = benchmark::Counter(static_cast<double>(moved), benchmark::Counter::kAvgIterations);
+  bench.counters["C-"] = static_cast<double>(minus);
+  // Where the time goes, ms per step (the rest of the step: attributing the change to a model).
+  bench.counters["change_sets_ms"] = benchmark::Counter(change_ms, benchmark::Counter::kAvgIterations);
+  bench.counters["tracking_ms"] = benchmark::Counter(tracking_ms, benchmark::Counter::kAvgIterations);
+  bench.counters["model_ms"] = benchmark::Counter(model_ms, benchmark::Counter::kAvgIterations);
+  bench.counters["projection_ms"] = benchmark::Counter(projection_ms, benchmark::Counter::kAvgIterations);
+}
+
+void BM_PushStepFirstPush(benchmark::State& bench) { pushStep(bench, 1); }
+void BM_PushStepSecondPush(benchmark::State& bench) { pushStep(bench, 2); }
+
+}  // namespace
+
+BENCHMARK(BM_PushStepFirstPush)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", [](const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+});
+BENCHMARK(BM_PushStepSecondPush)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", [](const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+});
+BENCHMARK_MAIN();
