@@ -54,7 +54,8 @@ void addTrackerOptions(CLI::App* cmd, tactex::perception::SceneTrackerSettings& 
   cmd->add_option("--tau-sigmas", ts.change_sets.tau_sigmas, "Depth change threshold in sensor sigmas")->capture_default_str();
   cmd->add_option("--voxel", ts.model.voxel, "Model voxel (m)")->capture_default_str();
   cmd->add_flag("!--no-enlarge", ts.enlarge_change_sets, "Do not enlarge change sets with earlier states' views");
-  cmd->add_flag("!--from-identity", ts.initial_from_previous, "Start ICP from identity, not the previous motion");
+  cmd->add_flag("--from-previous", ts.initial_from_previous, "Start ICP from the previous motion (then identity), not identity only");
+  cmd->add_option("--max-tilt", ts.max_tilt_deg, "A motion tilting the support normal more (deg) is inconsistent")->capture_default_str();
   cmd->add_option("--coarse-distances", ts.tracking.coarse_distances, "ICP coarse stages (m, nearest neighbours)")
       ->capture_default_str();
   cmd->add_option("--fine-distances", ts.tracking.fine_distances, "ICP fine stages (m, projective)")->capture_default_str();

@@ -20,6 +20,7 @@ std::string SceneTrackerSettings::validate() const {
   if (min_moved_pixels < 1) return "min_moved_pixels must be >= 1";
   if (enlarge_below < 0 || enlarge_states < 1) return "enlarge_below must be >= 0 and enlarge_states >= 1";
   if (!(max_motion > 0.0)) return "max_motion must be positive";
+  if (!(max_tilt_deg > 0.0 && max_tilt_deg <= 180.0)) return "max_tilt_deg must be in (0, 180]";
   if (min_component_pixels < 1) return "min_component_pixels must be >= 1";
   return "";
 }
@@ -308,6 +309,12 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
       from_identity.seconds += report.tracking.seconds;
       report.tracking = std::move(from_identity);
     }
+  }
+  if (plane_.status == PlaneFitStatus::kOk) {  // pushed objects slide and turn on their support
+    const Eigen::Vector3d up = plane_.plane.normal;
+    report.tilt_deg = std::acos(std::clamp((report.tracking.T_motion.linear() * up).dot(up), -1.0, 1.0)) * 180.0 / M_PI;
+    if (report.tracking.status == TrackingStatus::kOk && report.tilt_deg > settings_.max_tilt_deg)
+      report.tracking.status = TrackingStatus::kInconsistent;
   }
   report.seconds_tracking = seconds(t);
 

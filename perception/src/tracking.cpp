@@ -19,6 +19,7 @@ std::string TrackingSettings::validate() const {
   if (check_min_points < 3) return "check_min_points must be >= 3";
   if (!(check_max_distance > 0.0)) return "check_max_distance must be positive";
   if (!(average_max_loop_deg >= 0.0)) return "average_max_loop_deg must be >= 0";
+  if (coarse_max_iterations < 1) return "coarse_max_iterations must be >= 1";
   if (!(coarse_damping >= 0.0)) return "coarse_damping must be >= 0";
   if (!(coarse_tolerance > 0.0)) return "coarse_tolerance must be positive";
   if (fine_max_points < 10 || fine_window < 0) return "fine_max_points must be >= 10 and fine_window >= 0";
@@ -122,6 +123,7 @@ solvers::IcpResult match(const Source& source, const Observation& view, const st
     solvers::IcpSettings coarse = s.icp;
     coarse.translation_tolerance = coarse.rotation_tolerance = s.coarse_tolerance;
     coarse.damping = s.coarse_damping;
+    coarse.max_iterations = s.coarse_max_iterations;
     coarse.min_correspondences = std::min(coarse.min_correspondences, static_cast<int>(thin.points.size()));
     result = solvers::alignIcpMultiScale(thin.points, target, T, s.coarse_distances, coarse, &thin.normals);
     iterations += result.iterations;

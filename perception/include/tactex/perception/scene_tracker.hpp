@@ -33,7 +33,9 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   int enlarge_below = 1000000;      // earlier states when either has fewer pixels than this (default:
                                     // always, the thesis's "maximise the change set sizes") ...
   int enlarge_states = 3;           // ... using the best of the views of the last this many states
-  bool initial_from_previous = true;  // start ICP from the object's previous motion (else identity)
+  bool initial_from_previous = false;  // start ICP from the object's previous motion, then identity (else identity only)
+  double max_tilt_deg = 30.0;  // deg: a motion that tilts the plane's normal more than this is inconsistent
+                               // with an object pushed on its support (a box's 90 / 120 deg symmetric flip)
   std::string validate() const;
 };
 
@@ -52,6 +54,7 @@ struct StepReport {
   size_t minus = 0, plus = 0;         // change-set sizes used (after enlargement)
   int enlarged_with = -1;             // state whose view enlarged the change sets, -1 if none
   TrackingResult tracking;
+  double tilt_deg = 0.0;              // angle by which the motion turns the support's normal
   double seconds_change_sets = 0.0, seconds_tracking = 0.0, seconds_model = 0.0, seconds_total = 0.0;
 };
 

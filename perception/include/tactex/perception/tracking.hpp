@@ -35,6 +35,7 @@ struct TrackingSettings {
   int fine_max_points = 3000;    // fine stages: at most this many source points (evenly thinned)
   int fine_window = 2;           // px: projective association searches (2 w + 1)^2 pixels
   double coarse_tolerance = 5e-4;  // m and rad: coarse stages stop at updates below this
+  int coarse_max_iterations = 20;  // per coarse stage
   double coarse_damping = 1e-4;    // far from the answer all pairs may lie on one face (IcpSettings::damping)
   double target_margin = 0.1;    // m: coarse targets are the view's points within this (at least the widest
                                  // coarse distance) of the source's box
