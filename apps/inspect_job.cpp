@@ -132,9 +132,7 @@ InspectSummary inspectCapture(const InspectOptions& options) {
                               {"height", push.action.height}, {"frame", capture.T_world_camera ? "world" : "support_plane"}});
 
   // Pictures.
-  const std::string staging = temporarySibling(options.out);
-  fs::create_directories(staging);
-  try {
+  writeFolderAtomically(options.out, "inspect.json", "inspection", [&](const std::string& staging) {
     const fs::path dir(staging);
     Image<Rgb8> noisy = base(frames[0]);
     for (size_t i = 0; i < noisy.size(); ++i)
@@ -165,12 +163,7 @@ InspectSummary inspectCapture(const InspectOptions& options) {
     }
     writePngRgb(picked, (dir / "candidates.png").string());
     std::ofstream(dir / "inspect.json") << j.dump(2) << "\n";
-    publishFolder(staging, options.out, "inspect.json", "inspection");
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staging, ec);
-    throw;
-  }
+  });
   return summary;
 }
 

@@ -230,10 +230,9 @@ TrackSummary trackCapture(const TrackOptions& options, const Scene* scene) {
   j["seconds_total"] = summary.seconds_total;
   if (options.out.empty()) return summary;
 
-  const std::string staging = temporarySibling(options.out);
-  fs::create_directories(fs::path(staging) / "models");
-  try {
+  writeFolderAtomically(options.out, "track.json", "track output", [&](const std::string& staging) {
     const fs::path dir(staging);
+    fs::create_directories(dir / "models");
     const auto& models = tracker.models();
     const auto& obs = tracker.observations();
     for (const perception::ObjectModel& m : models)
@@ -264,14 +263,8 @@ TrackSummary trackCapture(const TrackOptions& options, const Scene* scene) {
         writePngRgb(seg, (dir / previewFileName("segmentation", s)).string());
       }
     }
-    const std::string json_path = (dir / "track.json").string();
-    std::ofstream(json_path) << j.dump(1) << "\n";
-    publishFolder(staging, options.out, "track.json", "track output");
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staging, ec);
-    throw;
-  }
+    std::ofstream(dir / "track.json") << j.dump(1) << "\n";
+  });
   return summary;
 }
 

@@ -164,18 +164,7 @@ std::string captureYaml(const Capture& c) {
 }
 
 void writeTextFile(const std::string& text, const std::string& path) {
-  const std::string tmp = temporarySibling(path);
-  {
-    std::ofstream file(tmp, std::ios::binary);
-    file << text;
-    file.flush();
-    if (!file) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(path, "cannot write file");
-    }
-  }
-  atomicRename(tmp, path);
+  writeFileAtomically(path, [&](std::ostream& out) { out << text; });
 }
 
 }  // namespace

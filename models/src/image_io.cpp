@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 #include <unistd.h>
 
@@ -27,6 +28,37 @@ void atomicRename(const std::string& from, const std::string& path) {
   std::error_code ec;
   fs::rename(from, path, ec);
   if (ec) throw InputError(path, "cannot move finished output into place: " + ec.message());
+}
+
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write, bool binary) {
+  const std::string tmp = temporarySibling(path);
+  {
+    std::ofstream out(tmp, binary ? std::ios::binary : std::ios::openmode{});
+    if (!out) throw InputError(path, "cannot open for writing");
+    write(out);
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw InputError(path, "write failed");
+    }
+  }
+  atomicRename(tmp, path);
+}
+
+void writeFolderAtomically(const std::string& target, const std::string& marker, const std::string& what,
+                           const std::function<void(const std::string& staging)>& write) {
+  const std::string staging = temporarySibling(target);
+  fs::create_directories(staging);
+  try {
+    write(staging);
+    publishFolder(staging, target, marker, what);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    throw;
+  }
 }
 
 void publishFolder(const std::string& staging, const std::string& target_path, const std::string& marker,

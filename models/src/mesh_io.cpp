@@ -81,20 +81,14 @@ std::vector<TriangleMesh> loadMeshPieces(const std::string& path, double scale) 
 }
 
 void writeObj(const TriangleMesh& mesh, const std::string& path) {
-  const std::string tmp = temporarySibling(path);
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(path, "cannot open for writing");
-    out << std::setprecision(9);
-    for (const auto& v : mesh.vertices) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
-    for (const auto& t : mesh.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
-    if (!out) {
-      out.close();
-      fs::remove(tmp);
-      throw InputError(path, "write failed");
-    }
-  }
-  atomicRename(tmp, path);
+  writeFileAtomically(
+      path,
+      [&](std::ostream& out) {
+        out << std::setprecision(9);
+        for (const auto& v : mesh.vertices) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+        for (const auto& t : mesh.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+      },
+      false);
 }
 
 }  // namespace tactex

@@ -2,9 +2,7 @@
 #include <tactex/models/image_io.hpp>
 #include <tactex/models/ply_io.hpp>
 
-#include <cstring>
-#include <filesystem>
-#include <fstream>
+#include <ostream>
 #include <stdexcept>
 
 namespace tactex {
@@ -13,10 +11,7 @@ void writePointsPly(const std::string& path, const std::vector<Eigen::Vector3f>&
                     const std::vector<Eigen::Vector3f>& normals, const std::vector<Rgb8>& colors) {
   if ((!normals.empty() && normals.size() != points.size()) || (!colors.empty() && colors.size() != points.size()))
     throw std::invalid_argument("writePointsPly: normals or colours differ in count from the points");
-  const std::string tmp = temporarySibling(path);
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError(path, "cannot be written");
+  writeFileAtomically(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\ncomment tactex object model, metres\nelement vertex " << points.size()
         << "\nproperty float x\nproperty float y\nproperty float z\n";
     if (!normals.empty()) out << "property float nx\nproperty float ny\nproperty float nz\n";
@@ -31,14 +26,7 @@ void writePointsPly(const std::string& path, const std::vector<Eigen::Vector3f>&
       }
       if (!colors.empty()) out.write(reinterpret_cast<const char*>(&colors[k]), 3);
     }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(tmp);
-      throw InputError(path, "write failed");
-    }
-  }
-  atomicRename(tmp, path);
+  });
 }
 
 }  // namespace tactex

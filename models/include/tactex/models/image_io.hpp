@@ -4,6 +4,8 @@
 #include <tactex/models/image.hpp>
 
 #include <cstdint>
+#include <functional>
+#include <iosfwd>
 #include <string>
 
 namespace tactex {
@@ -31,6 +33,17 @@ void atomicRename(const std::string& from, const std::string& path);
 /// `what` names such an output in messages ("capture").
 void publishFolder(const std::string& staging, const std::string& target, const std::string& marker,
                    const std::string& what);
+
+/// Writes a file through `write(stream)` into a temporary sibling, then renames it onto `path`;
+/// throws InputError naming `path` (and removes the temporary) when it cannot be written.
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write,
+                         bool binary = true);
+
+/// Runs `write(staging_folder)` in a fresh folder beside `target`, then publishFolder()s it (same
+/// `marker` and `what`); if `write` throws, the staging folder is removed and the exception goes on,
+/// so nothing half-written is left.
+void writeFolderAtomically(const std::string& target, const std::string& marker, const std::string& what,
+                           const std::function<void(const std::string& staging)>& write);
 
 /// "<dir>/.<name>.tmp-<pid>-<counter>" beside `path`.
 std::string temporarySibling(const std::string& path);

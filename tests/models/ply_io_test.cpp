@@ -1,0 +1,71 @@
+// writePointsPly: the header names what follows, the binary body holds exactly the points, normals
+// and colours given; mismatched counts throw; an unwritable path is an InputError naming it.
+
+#include <tactex/models/error.hpp>
+#include <tactex/models/ply_io.hpp>
+#include <tactex_test/fixtures.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace tactex {
+namespace {
+
+std::string readAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(PlyIo, PointsNormalsAndColoursRoundTripThroughTheBinaryBody) {
+  const fs::path dir = test::scratchFolder("ply");
+  const std::vector<Eigen::Vector3f> points = {{0.1f, -0.2f, 1.5f}, {0.0f, 0.0f, 0.0f}};
+  const std::vector<Eigen::Vector3f> normals = {{0.0f, 0.0f, -1.0f}, Eigen::Vector3f::Constant(NAN)};
+  const std::vector<Rgb8> colors = {{255, 0, 10}, {1, 2, 3}};
+  writePointsPly((dir / "m.ply").string(), points, normals, colors);
+  const std::string text = readAll(dir / "m.ply");
+  const size_t body = text.find("end_header\n");
+  ASSERT_NE(body, std::string::npos);
+  const std::string header = text.substr(0, body);
+  EXPECT_NE(header.find("format binary_little_endian 1.0"), std::string::npos);
+  EXPECT_NE(header.find("element vertex 2"), std::string::npos);
+  EXPECT_NE(header.find("property float nx"), std::string::npos);
+  EXPECT_NE(header.find("property uchar red"), std::string::npos);
+  const char* data = text.data() + body + std::strlen("end_header\n");
+  ASSERT_EQ(text.size() - (body + std::strlen("end_header\n")), 2u * 27u);  // 3 + 3 floats, 3 bytes
+  float v[6];
+  std::memcpy(v, data, sizeof v);
+  EXPECT_FLOAT_EQ(v[0], 0.1f);
+  EXPECT_FLOAT_EQ(v[2], 1.5f);
+  EXPECT_FLOAT_EQ(v[5], -1.0f);
+  EXPECT_EQ(static_cast<unsigned char>(data[24]), 255u);
+  std::memcpy(v, data + 27, sizeof v);
+  EXPECT_FLOAT_EQ(v[3], 0.0f) << "a NaN normal is written as 0 0 0";
+  EXPECT_EQ(static_cast<unsigned char>(data[27 + 26]), 3u);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "no temporary left";
+}
+
+TEST(PlyIo, PointsOnlyAndMisuse) {
+  const fs::path dir = test::scratchFolder("ply_only");
+  writePointsPly((dir / "p.ply").string(), {{1.0f, 2.0f, 3.0f}});
+  const std::string text = readAll(dir / "p.ply");
+  EXPECT_EQ(text.find("property float nx"), std::string::npos);
+  EXPECT_EQ(text.size() - (text.find("end_header\n") + std::strlen("end_header\n")), 12u);
+  EXPECT_THROW(writePointsPly((dir / "q.ply").string(), {{1.0f, 2.0f, 3.0f}}, {}, {Rgb8{}, Rgb8{}}), std::invalid_argument);
+  try {
+    writePointsPly((dir / "no" / "such" / "folder" / "r.ply").string(), {{1.0f, 2.0f, 3.0f}});
+    FAIL() << "an unwritable path must throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("r.ply"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tactex
