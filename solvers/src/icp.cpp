@@ -271,6 +271,8 @@ std::string IcpSettings::validate() const {
   if (!(std::isfinite(loss_scale) && loss_scale >= 0.0)) return "loss_scale must be finite and not negative";
   if (max_iterations < 1) return "max_iterations must be at least 1";
   if (!(std::isfinite(damping) && damping >= 0.0)) return "damping must be finite and not negative";
+  if (!(relative_cost_tolerance >= 0.0 && relative_cost_tolerance < 1.0))
+    return "relative_cost_tolerance must be in [0, 1)";
   if (!(std::isfinite(translation_tolerance) && translation_tolerance >= 0.0))
     return "translation_tolerance must be finite and not negative";
   if (!(std::isfinite(rotation_tolerance) && rotation_tolerance >= 0.0))
@@ -342,6 +344,7 @@ void iterate(const Problem& problem, const Isometry3& T_initial, std::vector<Par
   IcpStatus status = IcpStatus::kNotConverged;
   Isometry3 T = T_initial;
   Isometry3 previous_step = Isometry3::Identity();
+  double previous_cost = 0.0;
   result.iterations = 0;
   for (int iteration = 0; iteration < settings.max_iterations; ++iteration) {
     const Pass pass = associate(problem, T, partners);  // step 1: associate (and weigh)
@@ -384,6 +387,15 @@ void iterate(const Problem& problem, const Isometry3& T_initial, std::vector<Par
       status = IcpStatus::kOk;
       break;
     }
+    // Or when the mean squared residual of the pairs has stopped changing (Open3D's relative RMSE
+    // criterion): below the noise, steps only follow re-association.
+    const double cost = pass.pairs > 0 ? pass.squared_residuals / static_cast<double>(pass.pairs) : 0.0;
+    if (settings.relative_cost_tolerance > 0.0 && iteration > 0 &&
+        std::abs(cost - previous_cost) <= settings.relative_cost_tolerance * previous_cost) {
+      status = IcpStatus::kOk;
+      break;
+    }
+    previous_cost = cost;
     previous_step = step;
   }
   result.T_target_source = T;

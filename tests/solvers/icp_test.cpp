@@ -494,6 +494,34 @@ TEST(Icp, OneIterationOnALargeMotionIsNotConverged) {
   EXPECT_LT(poseError(full.T_target_source, c.T_true, c.source.points).rotation_deg, 0.01);
 }
 
+TEST(Icp, RelativeCostToleranceStopsOnceTheResidualSettlesAndDampingStillConverges) {
+  BoxCase c(15.0, {0.03, 0.0, -0.01});
+  const NearestNeighborTarget search(c.target.points, c.target.normals, 0.05f);
+  IcpSettings settings;
+  settings.max_correspondence_distance = 0.05;
+  settings.max_iterations = 50;
+  settings.translation_tolerance = settings.rotation_tolerance = 1e-9;  // the update test alone runs long
+  const IcpResult strict = alignIcp(c.source.points, search, Isometry3::Identity(), settings);
+  settings.relative_cost_tolerance = 0.05;
+  const IcpResult settled = alignIcp(c.source.points, search, Isometry3::Identity(), settings);
+  EXPECT_EQ(settled.status, IcpStatus::kOk);
+  EXPECT_LT(settled.iterations, strict.iterations);
+  EXPECT_GE(settled.iterations, 2);  // it needs two costs to compare
+  EXPECT_LT(poseError(settled.T_target_source, c.T_true, c.source.points).rotation_deg, 0.5);
+  // Damped steps are shorter but reach the same motion.
+  settings.relative_cost_tolerance = 0.0;
+  settings.translation_tolerance = settings.rotation_tolerance = 1e-7;
+  settings.damping = 1e-4;
+  const IcpResult damped = alignIcp(c.source.points, search, Isometry3::Identity(), settings);
+  EXPECT_EQ(damped.status, IcpStatus::kOk);
+  EXPECT_LT(poseError(damped.T_target_source, c.T_true, c.source.points).rotation_deg, 0.01);
+  settings.relative_cost_tolerance = 1.0;
+  EXPECT_NE(settings.validate(), "");
+  settings.relative_cost_tolerance = 0.0;
+  settings.damping = -1.0;
+  EXPECT_NE(settings.validate(), "");
+}
+
 TEST(Icp, DeterministicAndInformationOfPointToPoint) {
   BoxCase c(7.0, {0.0, 0.01, 0.01});
   const NearestNeighborTarget search(c.target.points, c.target.normals, 0.05f);

@@ -12,11 +12,13 @@
 
 namespace tactex::perception {
 
-/// ICP settings for tracking: point-to-plane, Tukey, damped, converged below 0.1 mm / 0.1 mrad per update
-/// (depth noise is millimetres: below that, updates only chase re-association jitter).
+/// ICP settings for tracking: point-to-plane, Tukey, damped; converged below 0.1 mm / 0.1 mrad per
+/// update or once the mean squared residual changes by under 1 % (depth noise is millimetres: below
+/// that, updates only chase re-association jitter).
 inline solvers::IcpSettings trackingIcpSettings() {
   solvers::IcpSettings s;
   s.max_iterations = 20;  // per stage
+  s.relative_cost_tolerance = 1e-2;
   s.damping = 1e-6;       // a cylinder always slides: no step there rather than kDiverged (coarse: coarse_damping)
   s.translation_tolerance = 1e-4;
   s.rotation_tolerance = 1e-4;
@@ -50,7 +52,7 @@ struct TrackingSettings {
   int check_min_points = 600;          // a C+ smaller than this (or min_points) skips the check: too little to hold a motion
   double check_max_distance = 0.03;    // m: the check (from T_forward^-1) skips coarse stages wider than this
   bool average_directions = true;      // when the check passes with a loop angle below average_max_loop_deg,
-  double average_max_loop_deg = 2.0;   // T is the midpoint of T_forward and T_backward^-1 (a turn about a
+  double average_max_loop_deg = 3.0;   // T is the midpoint of T_forward and T_backward^-1 (a turn about a
                                        // symmetry axis, larger, is not averaged: the forward one is kept)
   std::string validate() const;
 };

@@ -38,6 +38,8 @@ struct IcpSettings {
   int max_iterations = 30;
   double translation_tolerance = 1e-6;      // m: converged when the last update moved less ...
   double rotation_tolerance = 1e-6;         // rad: ... and rotated less than these
+  double relative_cost_tolerance = 0.0;     // > 0: also converged when the pairs' mean squared residual
+                                            // changes by at most this fraction between iterations
   int min_correspondences = 20;             // fewer: status kTooFewPoints
   double damping = 0.0;                     // > 0: point-to-plane steps solve (H + damping * trace(H) / 6 * I):
                                             // a degenerate system (all pairs on one plane, a cylinder) then
