@@ -68,7 +68,7 @@ void report(benchmark::State& bench, const Isometry3& T_target_source) {
   bench.counters["trans_mm"] = e.translation_mm;
 }
 
-void BM_IcpOurs(benchmark::State& bench, double tolerance) {
+void BM_IcpOurs(benchmark::State& bench, double tolerance, double relative_cost) {
   const test::BunnyPair& p = pair();
   solvers::IcpSettings settings;
   settings.metric = solvers::IcpMetric::kPointToPlane;
@@ -76,6 +76,7 @@ void BM_IcpOurs(benchmark::State& bench, double tolerance) {
   settings.max_iterations = kMaxIterations;
   settings.translation_tolerance = tolerance;  // m
   settings.rotation_tolerance = tolerance;     // rad
+  settings.relative_cost_tolerance = relative_cost;  // 0: off
   solvers::IcpResult result;
   for (auto _ : bench) {
     const solvers::NearestNeighborTarget target(p.target, p.target_normals, static_cast<float>(kGates.front()));
@@ -180,10 +181,14 @@ int main(int argc, char** argv) {
                 "the benchmark needs the Stanford bunny scans of the shared data\n");
     return 0;
   }
-  benchmark::RegisterBenchmark("IcpPointToPlane/ours", BM_IcpOurs, 1e-5)
+  benchmark::RegisterBenchmark("IcpPointToPlane/ours", BM_IcpOurs, 1e-5, 0.0)
       ->Unit(benchmark::kMillisecond)
       ->ComputeStatistics("min", minimum);
-  benchmark::RegisterBenchmark("IcpPointToPlane/ours_default_tolerances", BM_IcpOurs, 1e-6)
+  // Also stopping once the pairs' mean squared residual changes by under 1 % (what tracking uses).
+  benchmark::RegisterBenchmark("IcpPointToPlane/ours_relative_cost_1pc", BM_IcpOurs, 1e-5, 1e-2)
+      ->Unit(benchmark::kMillisecond)
+      ->ComputeStatistics("min", minimum);
+  benchmark::RegisterBenchmark("IcpPointToPlane/ours_default_tolerances", BM_IcpOurs, 1e-6, 0.0)
       ->Unit(benchmark::kMillisecond)
       ->ComputeStatistics("min", minimum);
   benchmark::RegisterBenchmark("IcpPointToPlane/pcl", BM_IcpPcl)
