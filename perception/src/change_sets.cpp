@@ -94,15 +94,23 @@ ChangeSets computeChangeSets(const Observation& P, const Observation& Q, const C
 }
 
 std::vector<std::uint32_t> closerPixels(const Observation& view, const Observation& other, const ChangeSetSettings& settings) {
+  return closerPixels(view, other, PixelBox{0, 0, view.width(), view.height()}, settings);
+}
+
+std::vector<std::uint32_t> closerPixels(const Observation& view, const Observation& other, const PixelBox& box,
+                                        const ChangeSetSettings& settings) {
   checkSizes(view, other, settings);
   const TauTable tau(settings);
   std::vector<std::uint32_t> out;
-  const size_t n = view.frame.depth.size();
-  for (size_t i = 0; i < n; ++i) {
-    if (!view.reliable(i) || !other.reliable(i)) continue;
-    const float z = view.frame.depth.data[i], z_other = other.frame.depth.data[i];
-    if (z < z_other - tau(z_other)) out.push_back(static_cast<std::uint32_t>(i));
-  }
+  const int u0 = std::max(0, box.u0), u1 = std::min(view.width(), box.u1);
+  const int v0 = std::max(0, box.v0), v1 = std::min(view.height(), box.v1);
+  for (int v = v0; v < v1; ++v)
+    for (int u = u0; u < u1; ++u) {
+      const size_t i = static_cast<size_t>(v) * view.width() + u;
+      if (!view.reliable(i) || !other.reliable(i)) continue;
+      const float z = view.frame.depth.data[i], z_other = other.frame.depth.data[i];
+      if (z < z_other - tau(z_other)) out.push_back(static_cast<std::uint32_t>(i));
+    }
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -120,10 +121,12 @@ double seconds(std::chrono::steady_clock::time_point since) {
 std::vector<std::uint8_t> SceneTracker::foregroundOf(const Observation& o) const {
   std::vector<std::uint8_t> fg(o.cloud.points.size(), 0);
   const bool plane_ok = plane_.status == PlaneFitStatus::kOk;
+  const Eigen::Vector3f normal = plane_.plane.normal.cast<float>();
+  const float d = static_cast<float>(plane_.plane.d), margin = static_cast<float>(settings_.support_margin);
   for (size_t i = 0; i < fg.size(); ++i) {
     const Eigen::Vector3f& p = o.cloud.points[i];
     if (!p.allFinite()) continue;
-    fg[i] = !plane_ok || plane_.plane.signedDistance(p.cast<double>()) > settings_.support_margin;
+    fg[i] = !plane_ok || normal.dot(p) + d > margin;  // above the plane, by the margin
   }
   return fg;
 }
@@ -266,6 +269,19 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   std::vector<std::uint32_t> minus = c.minus, plus = c.plus;
   if (settings_.enlarge_change_sets && (minus.size() < static_cast<size_t>(settings_.enlarge_below) ||
                                         plus.size() < static_cast<size_t>(settings_.enlarge_below))) {
+    // Only around this motion's changes: the object stood and stands within max_motion of them.
+    const int W = P.width(), H = P.height();
+    PixelBox box{W, H, 0, 0};
+    for (const std::vector<std::uint32_t>* set : {&c.minus, &c.plus})
+      for (const std::uint32_t i : *set) {
+        const int u = static_cast<int>(i % static_cast<std::uint32_t>(W)), v = static_cast<int>(i / static_cast<std::uint32_t>(W));
+        box.u0 = std::min(box.u0, u), box.v0 = std::min(box.v0, v), box.u1 = std::max(box.u1, u + 1), box.v1 = std::max(box.v1, v + 1);
+      }
+    double z_min = std::numeric_limits<double>::infinity();  // the nearest change: the widest margin in pixels
+    for (const std::uint32_t i : c.plus) z_min = std::min(z_min, static_cast<double>(Q.frame.depth.data[i]));
+    for (const std::uint32_t i : c.minus) z_min = std::min(z_min, static_cast<double>(P.frame.depth.data[i]));
+    const int margin = std::isfinite(z_min) ? static_cast<int>(std::ceil(camera_.K.fx * settings_.max_motion / z_min)) : W;
+    box.u0 -= margin, box.v0 -= margin, box.u1 += margin, box.v1 += margin;
     // The view that adds the most, by raw counts; only its changes are then cleaned of flicker.
     size_t best = 0;
     ChangeSets enlarged;
@@ -274,8 +290,8 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
          --j) {
       const Observation& V = observations_[static_cast<size_t>(j)];
       ChangeSets e;
-      e.minus = closerPixels(P, V, settings_.change_sets);  // where the object stood in P, not in V
-      e.plus = closerPixels(Q, V, settings_.change_sets);   // where it stands in Q, not in V
+      e.minus = closerPixels(P, V, box, settings_.change_sets);  // where the object stood in P, not in V
+      e.plus = closerPixels(Q, V, box, settings_.change_sets);   // where it stands in Q, not in V
       const size_t gain = e.minus.size() + e.plus.size();
       if (gain > best) {
         best = gain;

@@ -31,8 +31,13 @@ ProjectiveTarget::ProjectiveTarget(const Intrinsics& intrinsics, const std::vect
     throw std::invalid_argument("ProjectiveTarget: " + std::to_string(use.size()) + " use flags for " +
                                 std::to_string(pixels) + " pixels");
   if (window < 0) throw std::invalid_argument("ProjectiveTarget: window must not be negative");
-  for (size_t i = 0; i < pixels; ++i)
-    if (points[i].allFinite() && (use.empty() || use[i] != 0)) ++finite_;
+}
+
+size_t ProjectiveTarget::size() const {  // counted when asked: the target is rebuilt per frame, size() is rare
+  size_t finite = 0;
+  for (size_t i = 0; i < points_->size(); ++i)
+    if ((*points_)[i].allFinite() && (use_ == nullptr || (*use_)[i] != 0)) ++finite;
+  return finite;
 }
 
 bool ProjectiveTarget::find(const Eigen::Vector3f& query, float max_distance, TargetPoint& out) const {

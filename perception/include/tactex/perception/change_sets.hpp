@@ -55,7 +55,15 @@ ChangeSets computeChangeSets(const Observation& P, const Observation& Q, const C
 /// The pixels of a view that are closer than in another view by more than tau (both reliable):
 /// where the object stands in `view` but not in `other` if only that object moved between them. This
 /// is C+ of (other -> view) and, equally, C- of (view -> other) under the farther rule.
+/// A pixel rectangle [u0, u1) x [v0, v1).
+struct PixelBox {
+  int u0 = 0, v0 = 0, u1 = 0, v1 = 0;
+};
+
 std::vector<std::uint32_t> closerPixels(const Observation& view, const Observation& other,
+                                        const ChangeSetSettings& settings = {});
+/// The same, only inside `box` (clipped to the image).
+std::vector<std::uint32_t> closerPixels(const Observation& view, const Observation& other, const PixelBox& box,
                                         const ChangeSetSettings& settings = {});
 
 /// A binary mask (0/1) of the given pixels.

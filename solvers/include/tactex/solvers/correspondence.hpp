@@ -88,7 +88,7 @@ class ProjectiveTarget final : public CorrespondenceSearch {
 
   bool find(const Eigen::Vector3f& query, float max_distance, TargetPoint& out) const override;
   bool hasNormals() const override { return has_normals_; }
-  size_t size() const override { return finite_; }
+  size_t size() const override;  // finite (and used) pixels, counted on each call
 
  private:
   Intrinsics K_;
@@ -97,7 +97,6 @@ class ProjectiveTarget final : public CorrespondenceSearch {
   const std::vector<std::uint8_t>* use_;
   int window_;
   bool has_normals_;
-  size_t finite_ = 0;
 };
 
 }  // namespace tactex::solvers
