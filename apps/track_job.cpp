@@ -53,12 +53,6 @@ void tint(Image<Rgb8>& image, const Image<std::uint8_t>& mask, Rgb8 c, double al
   }
 }
 
-void outline(Image<Rgb8>& image, const Image<std::uint8_t>& mask, Rgb8 c) {
-  for (int v = 1; v + 1 < mask.height; ++v)
-    for (int u = 1; u + 1 < mask.width; ++u)
-      if (mask(u, v) && !(mask(u - 1, v) && mask(u + 1, v) && mask(u, v - 1) && mask(u, v + 1))) image(u, v) = c;
-}
-
 Image<Rgb8> picture(const Observation& o) { return o.frame.color.empty() ? depthPreview(o.frame) : o.frame.color; }
 
 /// Ground truth of one state, read only to score.
@@ -128,7 +122,10 @@ TrackSummary trackCapture(const TrackOptions& options, const Scene* scene) {
   j["plane"] = {{"status", perception::toString(tracker.plane().status)}};
   j["models"] = json::array();
   const Isometry3 T_world_camera = capture.T_world_camera.value_or(Isometry3::Identity());
-  for (const perception::ObjectModel& model : tracker.models()) {
+  std::vector<Image<std::uint16_t>> labels(static_cast<size_t>(options.pictures ? states : 0),
+                                           Image<std::uint16_t>(camera.K.width, camera.K.height, 0));
+  for (size_t model_index = 0; model_index < tracker.models().size(); ++model_index) {
+    const perception::ObjectModel& model = tracker.models()[model_index];
     TrackedModelSummary ms;
     ms.id = model.id();
     ms.movable = model.movable;
@@ -180,9 +177,14 @@ TrackSummary trackCapture(const TrackOptions& options, const Scene* scene) {
     if (model.size() > 0)
       for (int s = 0; s < states; ++s) {
         json sj = {{"state", s}, {"T_camera_obj", matrix(model.T_camera_obj(s))}};
+        const perception::ProjectedMask projected = tracker.projectedMask(model, s);
+        if (options.pictures) {  // the segmentation picture's labels: model k is k + 1
+          Image<std::uint16_t>& label = labels[static_cast<size_t>(s)];
+          for (size_t i = 0; i < label.size(); ++i)
+            if (projected.mask.data[i]) label.data[i] = static_cast<std::uint16_t>(model_index + 1);
+        }
         if (matched && have_masks) {
           const Image<std::uint16_t>& gt = truth[static_cast<size_t>(s)].instance;
-          const perception::ProjectedMask projected = tracker.projectedMask(model, s);
           const perception::MaskScores plain = perception::scoreMask(projected.mask, gt, matched->mask_value);
           sj["projected"] = scoresJson(plain);
           const Image<std::uint8_t> partial = tracker.partialMask(model, s);
@@ -252,13 +254,7 @@ TrackSummary trackCapture(const TrackOptions& options, const Scene* scene) {
         writePngRgb(sideBySide({old_view, new_view}), (dir / previewFileName("changes", r.from_state)).string());
       }
       for (int s = 0; s < states; ++s) {
-        Image<Rgb8> seg = picture(obs[static_cast<size_t>(s)]);
-        for (size_t k = 0; k < models.size(); ++k) {
-          if (models[k].size() == 0) continue;
-          const Image<std::uint8_t> mask = tracker.projectedMask(models[k], s).mask;
-          tint(seg, mask, instanceColor(static_cast<std::uint16_t>(k + 1)), 0.55);
-          outline(seg, mask, Rgb8{255, 255, 255});
-        }
+        Image<Rgb8> seg = maskOverlay(picture(obs[static_cast<size_t>(s)]), labels[static_cast<size_t>(s)], 0.55);
         drawText(seg, "state " + std::to_string(s) + ": models projected", 8, 20);
         writePngRgb(seg, (dir / previewFileName("segmentation", s)).string());
       }

@@ -422,22 +422,7 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 IcpResult alignIcp(const std::vector<Eigen::Vector3f>& source, const CorrespondenceSearch& target,
                    const Isometry3& T_initial, const IcpSettings& settings,
                    const std::vector<Eigen::Vector3f>* source_normals) {
-  const auto start = std::chrono::steady_clock::now();
-  checkInputs(source, target, T_initial, settings, source_normals);
-  IcpResult result;
-  result.T_target_source = T_initial;
-  const size_t finite = finiteCount(source);
-  if (finite < static_cast<size_t>(settings.min_correspondences)) {
-    result.status = IcpStatus::kTooFewPoints;
-    result.seconds = secondsSince(start);
-    return result;
-  }
-  const Problem problem = makeProblem(source, target, settings, source_normals);
-  std::vector<Partner> partners(source.size());
-  iterate(problem, T_initial, partners, result);
-  evaluate(problem, finite, partners, result);
-  result.seconds = secondsSince(start);
-  return result;
+  return alignIcpMultiScale(source, target, T_initial, {settings.max_correspondence_distance}, settings, source_normals);
 }
 
 IcpResult alignIcpMultiScale(const std::vector<Eigen::Vector3f>& source, const CorrespondenceSearch& target,
@@ -458,9 +443,9 @@ IcpResult alignIcpMultiScale(const std::vector<Eigen::Vector3f>& source, const C
     result.seconds = secondsSince(start);
     return result;
   }
-  // The same as alignIcp stage after stage, but the partners carry over from stage to stage (hints
-  // and reuse, see associate), and only the last stage (or one that stops the schedule) evaluates
-  // its end.
+  // Stage after stage (alignIcp is the one-stage case); the partners carry over from stage to stage
+  // (hints and reuse, see associate), and only the last stage (or one that stops the schedule)
+  // evaluates its end.
   std::vector<Partner> partners(source.size());
   int iterations = 0;
   for (size_t k = 0; k < stages.size(); ++k) {

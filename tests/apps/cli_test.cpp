@@ -21,12 +21,7 @@ namespace fs = std::filesystem;
 namespace tactex {
 namespace {
 
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string readFile(const fs::path& path) { return test::readText(path.string()); }
 
 TEST(Cli, EverySubcommandHasHelp) {
   for (const char* sub : {"render", "simulate", "demo", "inspect", "eval-perception", "track", "eval-tracking"}) {

@@ -25,12 +25,7 @@ using test::writeText;
 
 // ---- helpers ------------------------------------------------------------------------------------
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::readText;
 
 void replaceOnce(std::string& text, const std::string& from, const std::string& to) {
   const size_t at = text.find(from);

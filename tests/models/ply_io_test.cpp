@@ -9,20 +9,13 @@
 
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
 namespace tactex {
 namespace {
 
-std::string readAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string readAll(const fs::path& path) { return test::readText(path.string()); }
 
 TEST(PlyIo, PointsNormalsAndColoursRoundTripThroughTheBinaryBody) {
   const fs::path dir = test::scratchFolder("ply");
