@@ -11,7 +11,8 @@
 // normals, copying into each library's point type. What differs:
 //  - Ours: Gauss-Newton on the exact SE(3) increment with Tukey weights (scale = gate / 3), exact
 //    kd-tree nearest neighbours in float (a partner is searched again only once its point has left
-//    the ball in which it provably stays the nearest); stops when an update is below 1e-5 m and
+//    the ball in which it provably stays the nearest, and the search climbs from the last partner's
+//    leaf, or in the first pass from the previous point's); stops when an update is below 1e-5 m and
 //    1e-5 rad (10 um, 0.0006 deg: far below the errors measured; the library's defaults, 1e-6, take
 //    two more iterations for changes in the 6th digit: case ours_default_tolerances), or when two
 //    updates cancel.

@@ -139,6 +139,7 @@ Pass associate(const Problem& problem, const Isometry3& T_target_source, std::ve
   const float max_sq = problem.max_distance * problem.max_distance;
   const float stable_cap_sq = problem.stable_cap * problem.stable_cap;
   Pass pass;
+  std::int32_t last_found = -1;  // the latest partner searched in this pass
   const size_t n = problem.source.size();
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& s = problem.source[i];
@@ -157,12 +158,16 @@ Pass associate(const Problem& problem, const Isometry3& T_target_source, std::ve
       // last pass. (Also skipping it for near ties, which outrun their tiny margin again and again,
       // measured slower: their second-nearest search is short.)
       const float cap = moved_last_sq < stable_cap_sq ? problem.stable_cap : 0.0f;
-      partner.valid = problem.target.findNear(p, problem.max_distance, partner.match.index, cap, partner.match);
+      // Without a partner of its own (the first pass), the last point's partner: scans and
+      // downsampled clouds keep neighbours in order, so it is usually a few millimetres away.
+      const std::int32_t hint = partner.match.index >= 0 ? partner.match.index : last_found;
+      partner.valid = problem.target.findNear(p, problem.max_distance, hint, cap, partner.match);
       partner.asked_at = p;
       if (!partner.valid) {
         partner.match.index = -1;
         continue;
       }
+      last_found = partner.match.index;
     }
     const TargetPoint& match = partner.match;
     if (problem.source_normals != nullptr) {

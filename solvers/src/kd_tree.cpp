@@ -31,12 +31,17 @@ KdTree::KdTree(const std::vector<Eigen::Vector3f>& points, int leaf_size) {
   nodes_.reserve(4 * items.size() / static_cast<size_t>(leaf_size) + 2);
   blocks_.reserve(items.size() / 4 + items.size() / static_cast<size_t>(leaf_size) + 2);
   index_.reserve(4 * blocks_.capacity());
-  build(items, 0, static_cast<int>(items.size()), leaf_size);
+  bounds_.reserve(nodes_.capacity());
+  block_leaf_.reserve(blocks_.capacity());
+  build(items, 0, static_cast<int>(items.size()), leaf_size, -1, Eigen::Array4f(-kInf, -kInf, -kInf, 0.0f),
+        Eigen::Array4f(kInf, kInf, kInf, 0.0f));
 }
 
-std::int32_t KdTree::build(std::vector<Item>& items, int begin, int end, int leaf_size) {
+std::int32_t KdTree::build(std::vector<Item>& items, int begin, int end, int leaf_size, std::int32_t parent,
+                           const Eigen::Array4f& cell_lo, const Eigen::Array4f& cell_hi) {
   const auto id = static_cast<std::int32_t>(nodes_.size());
   nodes_.emplace_back();
+  bounds_.emplace_back();
   float lo[3] = {kInf, kInf, kInf};
   float hi[3] = {-kInf, -kInf, -kInf};
   for (int i = begin; i < end; ++i)
@@ -44,6 +49,14 @@ std::int32_t KdTree::build(std::vector<Item>& items, int begin, int end, int lea
       lo[a] = std::min(lo[a], items[i].c[a]);
       hi[a] = std::max(hi[a], items[i].c[a]);
     }
+  {
+    Bounds& bounds = bounds_.back();
+    bounds.box_lo = Eigen::Array4f(lo[0], lo[1], lo[2], 0.0f);
+    bounds.box_hi = Eigen::Array4f(hi[0], hi[1], hi[2], 0.0f);
+    bounds.cell_lo = cell_lo;
+    bounds.cell_hi = cell_hi;
+    bounds.parent = parent;
+  }
   int axis = 0;
   for (int a = 1; a < 3; ++a)
     if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
@@ -69,6 +82,7 @@ std::int32_t KdTree::build(std::vector<Item>& items, int begin, int end, int lea
         }
       }
       blocks_.push_back(block);
+      block_leaf_.push_back(id);
     }
     nodes_[id].b = static_cast<std::int32_t>(blocks_.size());
     return id;
@@ -79,8 +93,13 @@ std::int32_t KdTree::build(std::vector<Item>& items, int begin, int end, int lea
   std::nth_element(items.begin() + begin, items.begin() + mid, items.begin() + end,
                    [axis](const Item& i, const Item& j) { return i.c[axis] < j.c[axis]; });
   const float split = items[mid].c[axis];
-  const std::int32_t low = build(items, begin, mid, leaf_size);
-  const std::int32_t high = build(items, mid, end, leaf_size);
+  // Points equal to the split may fall on either side: both cells are closed at the split.
+  Eigen::Array4f low_hi = cell_hi;
+  Eigen::Array4f high_lo = cell_lo;
+  low_hi[axis] = split;
+  high_lo[axis] = split;
+  const std::int32_t low = build(items, begin, mid, leaf_size, id, cell_lo, low_hi);
+  const std::int32_t high = build(items, mid, end, leaf_size, id, high_lo, cell_hi);
   nodes_[id].split = split;
   nodes_[id].axis = axis;
   nodes_[id].a = low;
@@ -102,14 +121,14 @@ float KdTree::slotDistance(std::int32_t slot, const Eigen::Vector3f& q) const {
 // of their squared distance; a subtree is entered only while that bound is below limit(). leaf(a, b)
 // scans blocks [a, b).
 template <typename Leaf, typename Limit>
-void KdTree::descend(const Eigen::Vector3f& q, Leaf&& leaf, Limit&& limit) const {
+void KdTree::descend(std::int32_t start, const Eigen::Vector3f& q, Leaf&& leaf, Limit&& limit) const {
   struct Pending {
     std::int32_t node;
     float bound;
   };
   Pending stack[kMaxDepth];
   int top = 0;
-  std::int32_t node = 0;
+  std::int32_t node = start;
   float bound = 0.0f;
   for (;;) {
     const Node* n = &nodes_[static_cast<size_t>(node)];
@@ -131,6 +150,47 @@ void KdTree::descend(const Eigen::Vector3f& q, Leaf&& leaf, Limit&& limit) const
 
 namespace {
 
+// Squared distance from q (4th lane 0) to a box, or to the nearest wall of a cell from inside it,
+// summed / squared in the block scans' order and rounding: every point outside the box (a cell's
+// walls: every point outside the cell) has a computed squared distance at least this, since rounding
+// is monotone and no coordinate difference rounds below the gap it spans.
+float boxDistance(const Eigen::Array4f& lo, const Eigen::Array4f& hi, const Eigen::Array4f& q) {
+  const Eigen::Array4f gap = (lo - q).max(q - hi).max(Eigen::Array4f::Zero());
+  const Eigen::Array4f g2 = gap.square();
+  return (g2[0] + g2[1]) + g2[2];
+}
+
+float wallDistance(const Eigen::Array4f& lo, const Eigen::Array4f& hi, const Eigen::Array4f& q) {
+  const Eigen::Array4f gap = (q - lo).min(hi - q);  // negative outside the cell
+  const float g = std::min(std::min(gap[0], gap[1]), gap[2]);
+  return g > 0.0f ? g * g : 0.0f;
+}
+
+}  // namespace
+
+// From the hint's leaf upwards (see the header); without a hint, from the root down.
+template <typename Leaf, typename Limit>
+void KdTree::search(std::int32_t hint_slot, const Eigen::Vector3f& q, Leaf&& leaf, Limit&& limit) const {
+  if (hint_slot < 0) {
+    descend(0, q, leaf, limit);
+    return;
+  }
+  const Eigen::Array4f q4(q.x(), q.y(), q.z(), 0.0f);
+  std::int32_t node = block_leaf_[static_cast<size_t>(hint_slot / 4)];
+  leaf(nodes_[static_cast<size_t>(node)].a, nodes_[static_cast<size_t>(node)].b);
+  for (;;) {
+    const Bounds& bounds = bounds_[static_cast<size_t>(node)];
+    if (bounds.parent < 0 || wallDistance(bounds.cell_lo, bounds.cell_hi, q4) >= limit()) return;
+    const Node& parent = nodes_[static_cast<size_t>(bounds.parent)];
+    const std::int32_t sibling = parent.a == node ? parent.b : parent.a;
+    const Bounds& other = bounds_[static_cast<size_t>(sibling)];
+    if (boxDistance(other.box_lo, other.box_hi, q4) < limit()) descend(sibling, q, leaf, limit);
+    node = bounds.parent;
+  }
+}
+
+namespace {
+
 struct Query4 {
   Eigen::Array4f x, y, z;
   explicit Query4(const Eigen::Vector3f& q)
@@ -144,16 +204,18 @@ int KdTree::nearest(const Eigen::Vector3f& query, float max_squared_distance, fl
   if (nodes_.empty() || !query.allFinite()) return -1;
   float best_sq = strictBound(max_squared_distance);
   std::int32_t best = -1;
+  std::int32_t hint_slot = -1;
   if (hint >= 0 && static_cast<size_t>(hint) < slot_.size() && slot_[hint] >= 0) {
-    const float d = slotDistance(slot_[hint], query);
+    hint_slot = slot_[hint];
+    const float d = slotDistance(hint_slot, query);
     if (d < best_sq) {  // then only something strictly closer replaces it
       best_sq = d;
       best = slot_[hint];
     }
   }
   const Query4 q4(query);
-  descend(
-      query,
+  search(
+      hint_slot, query,
       [&](std::int32_t b0, std::int32_t b1) {
         for (std::int32_t b = b0; b < b1; ++b) {
           const Block& k = blocks_[static_cast<size_t>(b)];
@@ -179,12 +241,14 @@ int KdTree::nearestStable(const Eigen::Vector3f& query, float max_squared_distan
   float best_sq = bound_sq;    // nearest so far
   float second_sq = bound_sq;  // second nearest so far
   std::int32_t best = -1;
-  std::int32_t hint_slot = -1;
+  std::int32_t hint_slot = -1;  // counted already when within the bound
+  std::int32_t start_slot = -1;
   if (hint >= 0 && static_cast<size_t>(hint) < slot_.size() && slot_[hint] >= 0) {
-    const float d = slotDistance(slot_[hint], query);
+    start_slot = slot_[hint];
+    const float d = slotDistance(start_slot, query);
     if (d < best_sq) {
       best_sq = d;
-      best = hint_slot = slot_[hint];
+      best = hint_slot = start_slot;
     }
   }
   // Subtrees beyond `limit` hold neither a closer nearest point nor a second nearest that could
@@ -195,8 +259,8 @@ int KdTree::nearestStable(const Eigen::Vector3f& query, float max_squared_distan
   };
   float limit = best < 0 ? bound_sq : limitOf(best_sq, second_sq);
   const Query4 q4(query);
-  descend(
-      query,
+  search(
+      start_slot, query,
       [&](std::int32_t b0, std::int32_t b1) {
         for (std::int32_t b = b0; b < b1; ++b) {
           const Block& k = blocks_[static_cast<size_t>(b)];
@@ -235,7 +299,7 @@ void KdTree::nearestK(const Eigen::Vector3f& query, int k, float max_squared_dis
   const auto worst = [&] { return out.size() < count ? bound : out.back().squared_distance; };
   const Query4 q4(query);
   descend(
-      query,
+      0, query,
       [&](std::int32_t b0, std::int32_t b1) {
         for (std::int32_t b = b0; b < b1; ++b) {
           const Block& blk = blocks_[static_cast<size_t>(b)];

@@ -7,8 +7,13 @@
 // a leaf is scanned four distances at a time (Eigen's packet math: SSE on x86, NEON on ARM) and is one
 // contiguous run of memory. Padding lanes sit at +infinity. Queries descend near child first and keep
 // the far children on a small stack with a lower bound of their distance (the farther of the parent's
-// bound and the splitting plane). Deterministic: for a given standard library, the build and every
-// query depend only on the input.
+// bound and the splitting plane). A query with a hint (a point likely near the answer, as ICP's last
+// partner) starts instead at the hint's leaf and climbs: at each ancestor it searches the sibling
+// subtree only if that subtree's bounding box is within the bound, and it stops as soon as the ball
+// of the bound lies inside the current node's cell, since every point outside a cell is farther than
+// the cell's walls. Near ICP's convergence the ball is a few millimetres and the climb ends one or
+// two levels up. Deterministic: for a given standard library, the build and every query depend only
+// on the input.
 
 #include <Eigen/Core>
 
@@ -54,6 +59,11 @@ class KdTree {
     std::int32_t a = 0;     // inner: low child; leaf: first block
     std::int32_t b = 0;     // inner: high child; leaf: one past the last block
   };
+  struct Bounds {  // per node, apart from the hot Node: only the climb reads them
+    Eigen::Array4f box_lo, box_hi;    // tight box of the node's points (4th lane 0)
+    Eigen::Array4f cell_lo, cell_hi;  // the node's cell: the region its ancestors' splits leave it
+    std::int32_t parent = -1;
+  };
   struct Block {
     Eigen::Array4f x, y, z;
   };
@@ -64,14 +74,19 @@ class KdTree {
     float c[3];
     int index;
   };
-  std::int32_t build(std::vector<Item>& items, int begin, int end, int leaf_size);
+  std::int32_t build(std::vector<Item>& items, int begin, int end, int leaf_size, std::int32_t parent,
+                     const Eigen::Array4f& cell_lo, const Eigen::Array4f& cell_hi);
   float slotDistance(std::int32_t slot, const Eigen::Vector3f& q) const;
   template <typename Leaf, typename Limit>
-  void descend(const Eigen::Vector3f& q, Leaf&& leaf, Limit&& limit) const;
+  void descend(std::int32_t start, const Eigen::Vector3f& q, Leaf&& leaf, Limit&& limit) const;
+  template <typename Leaf, typename Limit>
+  void search(std::int32_t hint_slot, const Eigen::Vector3f& q, Leaf&& leaf, Limit&& limit) const;
 
   size_t size_ = 0;
   std::vector<Node> nodes_;
+  std::vector<Bounds, Eigen::aligned_allocator<Bounds>> bounds_;  // per node
   std::vector<Block, Eigen::aligned_allocator<Block>> blocks_;  // leaves' points, 4 per block
+  std::vector<std::int32_t> block_leaf_;  // block -> its leaf node
   std::vector<int> index_;           // slot (4 block + lane) -> input index, -1 for padding
   std::vector<std::int32_t> slot_;   // input index -> slot, -1 when not indexed
 };

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <cmath>
 #include <limits>
@@ -48,6 +49,7 @@ void expectMatchesBruteForce(const std::vector<Eigen::Vector3f>& points, const s
   for (size_t i = 0; i < points.size(); ++i) normals[i] = Eigen::Vector3f(static_cast<float>(i), 0.0f, 0.0f);
   const NearestNeighborTarget target(points, normals, radius);
   found_count = 0;
+  std::int32_t previous = -1;  // the last query's answer: a hint from elsewhere in the tree
   for (size_t k = 0; k < queries.size(); ++k) {
     const Eigen::Vector3f& q = queries[k];
     float best = 0.0f;
@@ -56,7 +58,16 @@ void expectMatchesBruteForce(const std::vector<Eigen::Vector3f>& points, const s
     const bool found = target.find(q, radius, out);
     const bool expected = brute >= 0 && best <= radius * radius;
     ASSERT_EQ(found, expected) << "query " << k << " brute distance " << std::sqrt(best);
+    // Searches that climb from a hint's leaf (the last answer, the brute-force answer) agree.
+    for (const std::int32_t hint : {previous, static_cast<std::int32_t>(brute)}) {
+      TargetPoint near;
+      ASSERT_EQ(target.findNear(q, radius, hint, 0.0f, near), found) << "query " << k << " hint " << hint;
+      if (found) {
+        EXPECT_EQ(near.squared_distance, out.squared_distance) << "query " << k << " hint " << hint;
+      }
+    }
     if (!found) continue;
+    previous = out.index;
     ++found_count;
     // Equal distance (a tie may pick another point at the same distance).
     EXPECT_NEAR(out.squared_distance, best, 1e-6f * best + 1e-12f) << k;
@@ -82,6 +93,28 @@ TEST(NearestNeighborTarget, MatchesBruteForceOnRandomClouds) {
       }
     }
   }
+}
+
+// A grid: many points share each coordinate, so points lie on the splitting planes and on the
+// cells' walls, and queries on grid points and midpoints tie exactly.
+TEST(NearestNeighborTarget, MatchesBruteForceOnAGridWithPointsOnTheSplits) {
+  std::vector<Eigen::Vector3f> points;
+  constexpr float kStep = 0.01f;  // m
+  for (int x = 0; x < 16; ++x)
+    for (int y = 0; y < 16; ++y)
+      for (int z = 0; z < 4; ++z)
+        points.emplace_back(kStep * static_cast<float>(x), kStep * static_cast<float>(y), kStep * static_cast<float>(z));
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> cell(0, 15);
+  std::uniform_int_distribution<int> half(0, 2);
+  std::vector<Eigen::Vector3f> queries;
+  for (int i = 0; i < 1500; ++i)
+    queries.emplace_back(kStep * (static_cast<float>(cell(rng)) + 0.5f * static_cast<float>(half(rng))),
+                         kStep * (static_cast<float>(cell(rng)) + 0.5f * static_cast<float>(half(rng))),
+                         kStep * (static_cast<float>(cell(rng) % 4) + 0.5f * static_cast<float>(half(rng))));
+  int found = 0;
+  expectMatchesBruteForce(points, queries, 0.05f, found);
+  EXPECT_EQ(found, 1500);
 }
 
 TEST(NearestNeighborTarget, MatchesBruteForceOnClusteredCloudsWithDuplicatesAndNaN) {
