@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 namespace {
 
@@ -65,6 +66,12 @@ void addTrackerOptions(CLI::App* cmd, tactex::perception::SceneTrackerSettings& 
       ->capture_default_str();
   cmd->add_option("--icp-iterations", ts.tracking.icp.max_iterations, "ICP iterations per stage at most")->capture_default_str();
   cmd->add_flag("!--no-average", ts.tracking.average_directions, "Keep the forward motion; do not average it with the check's");
+  using Planar = tactex::perception::TrackingSettings::Planar;
+  const std::map<std::string, Planar> planar = {{"none", Planar::kNone}, {"coarse", Planar::kCoarse}, {"all", Planar::kAll}};
+  cmd->add_option("--planar", ts.tracking.planar,
+                  "ICP stages whose motion stays on the support plane (turn about its normal, slide on it): "
+                  "none, coarse (default) or all")
+      ->transform(CLI::CheckedTransformer(planar, CLI::ignore_case));
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ Vec2 exitPoint(const Polygon2& polygon, const Vec2& from, const Vec2& dir) {
 
 std::optional<PushAction> scriptedPush(const Scene& scene, const std::vector<Isometry3>& T_world_objects, size_t target,
                                        int k, const std::vector<Eigen::Vector2d>& previous,
-                                       const ScriptedPushSettings& s) {
+                                       const ScriptedPushSettings& s, const std::vector<Eigen::Vector2d>& excluded) {
   const SceneObject& object = scene.objects.at(target);
   const Polygon2 foot = footprint(object.mesh, T_world_objects.at(target));
   Vec2 c = Vec2::Zero();
@@ -71,6 +71,8 @@ std::optional<PushAction> scriptedPush(const Scene& scene, const std::vector<Iso
   for (int j = 0; j < s.directions; ++j) {
     const double angle = 2.0 * M_PI * j / s.directions;
     const Vec2 d(std::cos(angle), std::sin(angle)), perp(-d.y(), d.x());
+    if (std::any_of(excluded.begin(), excluded.end(), [&](const Vec2& e) { return e.dot(d) > std::cos(M_PI / 180.0); }))
+      continue;
     double lo = 0.0, hi = 0.0, side = 0.0;
     for (const Vec2& v : foot) {
       lo = std::min(lo, (v - c).dot(d));

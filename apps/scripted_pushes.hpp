@@ -26,9 +26,11 @@ struct ScriptedPushSettings {
 };
 
 /// The k-th push of `target` (k counts this object's pushes; `previous` are their directions), or
-/// nullopt when no direction has the clearance.
+/// nullopt when no direction has the clearance. Directions within 1 deg of one in `excluded` (pushes
+/// that did not move the object: the robot could not make them) are not tried.
 std::optional<PushAction> scriptedPush(const Scene& scene, const std::vector<Isometry3>& T_world_objects,
                                        size_t target, int k, const std::vector<Eigen::Vector2d>& previous,
-                                       const ScriptedPushSettings& settings = {});
+                                       const ScriptedPushSettings& settings = {},
+                                       const std::vector<Eigen::Vector2d>& excluded = {});
 
 }  // namespace tactex

@@ -64,22 +64,37 @@ NextPush scriptFor(const Scene& scene, int pushes) {
     size_t object = 0;
     int done = 0;
     std::vector<Eigen::Vector2d> previous;
+    std::vector<Eigen::Vector2d> excluded;  // pushes of this object that left it where it was
+    Isometry3 T_world_before = Isometry3::Identity();  // the object before the last push
   };
   auto state = std::make_shared<State>();
   return [&scene, pushes, state](int, const std::vector<Isometry3>& T_world_objects) -> std::optional<PushAction> {
     while (state->object < scene.objects.size()) {
       const bool fixed = scene.objects[state->object].is_static;
+      const Isometry3& T_world_object = T_world_objects.at(state->object);
+      // A movable object that did not move (by 1 mm or 0.5 deg) was not pushed (the robot could not
+      // reach or was blocked): that push is not counted and its direction not tried again.
+      const bool still = (T_world_object.translation() - state->T_world_before.translation()).norm() < 1e-3 &&
+                         rotationAngle(T_world_object.linear(), state->T_world_before.linear()) < 0.5 * M_PI / 180.0;
+      if (!fixed && state->done > 0 && still) {
+        --state->done;
+        state->excluded.push_back(state->previous.back());
+        state->previous.pop_back();
+      }
       if (state->done < (fixed ? 1 : pushes)) {
-        const auto push = scriptedPush(scene, T_world_objects, state->object, state->done, state->previous);
+        const auto push = scriptedPush(scene, T_world_objects, state->object, state->done, state->previous, {},
+                                       state->excluded);
         if (push) {
           ++state->done;
           state->previous.push_back(push->direction);
+          state->T_world_before = T_world_object;
           return push;
         }
       }
       ++state->object;  // done, or no free direction left
       state->done = 0;
       state->previous.clear();
+      state->excluded.clear();
     }
     return std::nullopt;
   };

@@ -145,7 +145,9 @@ const PlaneFitResult& SceneTracker::start(Observation first) {
 
 ProjectedMask SceneTracker::projectedMask(const ObjectModel& model, int state) const {
   const Observation& view = observations_.at(static_cast<size_t>(state));
-  return projectPoints(model.pointsAt(state), model.T_camera_obj(state), camera_.K, settings_.projection, &view.frame.depth);
+  ProjectionSettings projection = settings_.projection;  // splats no smaller than the model's spacing
+  projection.splat_size = std::max(projection.splat_size, settings_.model.voxel);
+  return projectPoints(model.pointsAt(state), model.T_camera_obj(state), camera_.K, projection, &view.frame.depth);
 }
 
 Image<std::uint8_t> SceneTracker::partialMask(const ObjectModel& model, int state) const {
@@ -317,10 +319,14 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   const ModelTransition* previous = nullptr;
   for (const ModelTransition& tr : model.transitions())
     if (tr.tracked) previous = &tr;
+  const Eigen::Vector3d support_normal =
+      plane_.status == PlaneFitStatus::kOk ? plane_.plane.normal : Eigen::Vector3d::Zero();
   if (settings_.initial_from_previous && previous)
-    report.tracking = trackMotion(P, Q, minus, plus, previous->T_motion, use_P, use_Q, settings_.tracking);
+    report.tracking =
+        trackMotion(P, Q, minus, plus, previous->T_motion, use_P, use_Q, settings_.tracking, support_normal);
   if (!(settings_.initial_from_previous && previous) || report.tracking.status != TrackingStatus::kOk) {
-    TrackingResult from_identity = trackMotion(P, Q, minus, plus, Isometry3::Identity(), use_P, use_Q, settings_.tracking);
+    TrackingResult from_identity =
+        trackMotion(P, Q, minus, plus, Isometry3::Identity(), use_P, use_Q, settings_.tracking, support_normal);
     if (!(settings_.initial_from_previous && previous) || from_identity.status == TrackingStatus::kOk) {
       from_identity.seconds += report.tracking.seconds;
       report.tracking = std::move(from_identity);

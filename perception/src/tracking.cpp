@@ -19,6 +19,7 @@ std::string TrackingSettings::validate() const {
   if (check_min_points < 3) return "check_min_points must be >= 3";
   if (!(check_max_distance > 0.0)) return "check_max_distance must be positive";
   if (!(average_max_loop_deg >= 0.0)) return "average_max_loop_deg must be >= 0";
+  if (planar != Planar::kNone && planar != Planar::kCoarse && planar != Planar::kAll) return "unknown planar setting";
   if (coarse_max_iterations < 1) return "coarse_max_iterations must be >= 1";
   if (!(coarse_damping >= 0.0)) return "coarse_damping must be >= 0";
   if (!(coarse_tolerance > 0.0)) return "coarse_tolerance must be positive";
@@ -109,7 +110,9 @@ Source thinned(const Source& source, int max_points) {
 /// Coarse stages (nearest neighbours over a thinned view and source, from the guess) then fine
 /// stages (every source point, projective or nearest association) of `source` against `view`.
 solvers::IcpResult match(const Source& source, const Observation& view, const std::vector<std::uint8_t>& use,
-                         const Isometry3& T_initial, const TrackingSettings& s, int& iterations) {
+                         const Isometry3& T_initial, const TrackingSettings& s, const Eigen::Vector3d& support_normal,
+                         int& iterations) {
+  using Planar = TrackingSettings::Planar;
   Isometry3 T = T_initial;
   solvers::IcpResult result;
   iterations = 0;
@@ -125,6 +128,7 @@ solvers::IcpResult match(const Source& source, const Observation& view, const st
     coarse.damping = s.coarse_damping;
     coarse.max_iterations = s.coarse_max_iterations;
     coarse.min_correspondences = std::min(coarse.min_correspondences, static_cast<int>(thin.points.size()));
+    if (s.planar != Planar::kNone) coarse.planar_normal = support_normal;
     result = solvers::alignIcpMultiScale(thin.points, target, T, s.coarse_distances, coarse, &thin.normals);
     iterations += result.iterations;
     if (result.status == solvers::IcpStatus::kTooFewPoints || result.status == solvers::IcpStatus::kDiverged) return result;
@@ -132,16 +136,18 @@ solvers::IcpResult match(const Source& source, const Observation& view, const st
   }
   if (s.fine_distances.empty()) return result;
   const Source fine = thinned(source, s.fine_max_points);
+  solvers::IcpSettings fine_icp = s.icp;
+  if (s.planar == Planar::kAll) fine_icp.planar_normal = support_normal;
   if (s.fine_association == TrackingSettings::Association::kProjective) {
     const solvers::ProjectiveTarget target(view.intrinsics, view.cloud.points, view.normals, use, s.fine_window);
-    result = solvers::alignIcpMultiScale(fine.points, target, T, s.fine_distances, s.icp, &fine.normals);
+    result = solvers::alignIcpMultiScale(fine.points, target, T, s.fine_distances, fine_icp, &fine.normals);
   } else {
     const double radius = *std::max_element(s.fine_distances.begin(), s.fine_distances.end());
     std::vector<Eigen::Vector3f> points, normals;
     nearTarget(view, use, fine, T, radius, 1, points, normals);
     if (points.empty()) return result;
     const solvers::NearestNeighborTarget target(std::move(points), std::move(normals), static_cast<float>(radius));
-    result = solvers::alignIcpMultiScale(fine.points, target, T, s.fine_distances, s.icp, &fine.normals);
+    result = solvers::alignIcpMultiScale(fine.points, target, T, s.fine_distances, fine_icp, &fine.normals);
   }
   iterations += result.iterations;
   return result;
@@ -159,7 +165,7 @@ bool converged(const solvers::IcpResult& r, const TrackingSettings& s) {
 TrackingResult trackMotion(const Observation& P, const Observation& Q, const std::vector<std::uint32_t>& minus,
                            const std::vector<std::uint32_t>& plus, const Isometry3& T_initial,
                            const std::vector<std::uint8_t>& use_P, const std::vector<std::uint8_t>& use_Q,
-                           const TrackingSettings& settings) {
+                           const TrackingSettings& settings, const Eigen::Vector3d& support_normal) {
   if (const std::string problem = settings.validate(); !problem.empty())
     throw std::invalid_argument("TrackingSettings: " + problem);
   if (P.width() != Q.width() || P.height() != Q.height() || P.normals.size() != P.cloud.points.size() ||
@@ -167,6 +173,7 @@ TrackingResult trackMotion(const Observation& P, const Observation& Q, const std
     throw std::invalid_argument("trackMotion: the views differ in size or lack normals");
   if ((!use_P.empty() && use_P.size() != P.cloud.points.size()) || (!use_Q.empty() && use_Q.size() != Q.cloud.points.size()))
     throw std::invalid_argument("trackMotion: a use mask differs in size from its view");
+  if (!support_normal.allFinite()) throw std::invalid_argument("trackMotion: support_normal is not finite");
   const auto t0 = std::chrono::steady_clock::now();
   TrackingResult r;
   const Source minus_source = gather(P, minus), plus_source = gather(Q, plus);
@@ -180,7 +187,7 @@ TrackingResult trackMotion(const Observation& P, const Observation& Q, const std
   if (r.minus_points < static_cast<size_t>(settings.min_points)) return finish(TrackingStatus::kTooFewPoints);
 
   // Thesis Sec. 3.2: C- against the new view Q gives T (C- holds more points than C+) ...
-  r.forward = match(minus_source, Q, use_Q, T_initial, settings, r.iterations);
+  r.forward = match(minus_source, Q, use_Q, T_initial, settings, support_normal, r.iterations);
   r.T_motion = r.forward.T_target_source;
   r.fitness = r.forward.fitness;
   r.inlier_rmse = r.forward.inlier_rmse;
@@ -196,7 +203,7 @@ TrackingResult trackMotion(const Observation& P, const Observation& Q, const std
   check.coarse_distances.erase(std::remove_if(check.coarse_distances.begin(), check.coarse_distances.end(),
                                               [&](double d) { return d > settings.check_max_distance; }),
                                check.coarse_distances.end());
-  r.backward = match(plus_source, P, use_P, r.T_motion.inverse(), check, backward_iterations);
+  r.backward = match(plus_source, P, use_P, r.T_motion.inverse(), check, support_normal, backward_iterations);
   if (!converged(r.backward, settings)) {
     r.check = InverseCheck::kFailed;
     return finish(TrackingStatus::kInconsistent);

@@ -221,14 +221,28 @@ Matrix6d information(const Pass& pass, IcpMetric metric) {
   return H;
 }
 
-/// True when the point-to-plane system H has rank < 6. H is first moved to the (weighted) centroid c
+/// The twist directions (rotation first) a planar constraint leaves: a turn about n and the two
+/// translations across it, orthonormal columns; empty (0 x 0) for a free motion.
+Eigen::MatrixXd motionBasis(const Eigen::Vector3d& planar_normal) {
+  if (planar_normal.isZero(0.0)) return {};
+  const Eigen::Vector3d n = planar_normal.normalized();
+  const Eigen::Vector3d e1 = n.unitOrthogonal();
+  const Eigen::Vector3d e2 = n.cross(e1);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(6, 3);
+  B.block<3, 1>(0, 0) = n;
+  B.block<3, 1>(3, 1) = e1;
+  B.block<3, 1>(3, 2) = e2;
+  return B;
+}
+
+/// True when the point-to-plane system H (restricted to `basis` when not empty) has rank < 6 (< 3). H is first moved to the (weighted) centroid c
 /// of the pairs (the adjoint of a translation by -c: rotations about c, so where the origin lies does
 /// not couple rotation and translation) and its rotation rows and columns scaled by the RMS spread L
 /// of the pairs about c (rad -> m of motion at the spread), so all six directions have the same units
 /// and a good geometry has eigenvalues of the same order (at most sum w). A sliding direction (plane,
 /// sphere, cylinder axis, surface of revolution) then shows as an eigenvalue orders of magnitude
 /// below the largest.
-bool degenerate(const Pass& pass, const Matrix6d& H) {
+bool degenerate(const Pass& pass, const Matrix6d& H, const Eigen::MatrixXd& basis) {
   if (!(pass.weight_sum > 0.0) || !H.allFinite()) return true;
   const Eigen::Vector3d c = pass.sum_p / pass.weight_sum;
   const double spread_sq = pass.sum_p_squared / pass.weight_sum - c.squaredNorm();
@@ -241,9 +255,11 @@ bool degenerate(const Pass& pass, const Matrix6d& H) {
   Vector6d scale;
   scale << 1.0 / L, 1.0 / L, 1.0 / L, 1.0, 1.0, 1.0;
   const Matrix6d Hc = scale.asDiagonal() * (A.transpose() * H * A) * scale.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> eigen(Hc, Eigen::EigenvaluesOnly);
+  // A planar subspace (turns about n, slides across it) maps onto itself under A and the scaling.
+  const Eigen::MatrixXd Hr = basis.size() == 0 ? Eigen::MatrixXd(Hc) : Eigen::MatrixXd(basis.transpose() * Hc * basis);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(Hr, Eigen::EigenvaluesOnly);
   if (eigen.info() != Eigen::Success) return true;
-  const double largest = eigen.eigenvalues()[5];
+  const double largest = eigen.eigenvalues()[eigen.eigenvalues().size() - 1];
   return !(largest > 0.0) || !(eigen.eigenvalues()[0] > kDegenerateRatio * largest);
 }
 
@@ -285,6 +301,9 @@ std::string IcpSettings::validate() const {
   if (min_correspondences < 3) return "min_correspondences must be at least 3";
   if (!(max_normal_angle_deg >= 0.0 && max_normal_angle_deg <= 180.0))
     return "max_normal_angle_deg must be in [0, 180]";
+  if (!planar_normal.allFinite()) return "planar_normal must be finite";
+  if (!planar_normal.isZero(0.0) && metric != IcpMetric::kPointToPlane)
+    return "planar_normal needs the point-to-plane metric";
   return "";
 }
 
@@ -346,6 +365,7 @@ void iterate(const Problem& problem, const Isometry3& T_initial, std::vector<Par
              IcpResult& result) {
   const IcpSettings& settings = problem.settings;
   const auto min_pairs = static_cast<size_t>(settings.min_correspondences);
+  const Eigen::MatrixXd basis = motionBasis(settings.planar_normal);
   IcpStatus status = IcpStatus::kNotConverged;
   Isometry3 T = T_initial;
   Isometry3 previous_step = Isometry3::Identity();
@@ -358,16 +378,33 @@ void iterate(const Problem& problem, const Isometry3& T_initial, std::vector<Par
       break;
     }
     Isometry3 step;  // step 2: estimate
-    if (settings.metric == IcpMetric::kPointToPlane) {
+    if (settings.metric == IcpMetric::kPointToPlane && basis.size() == 0) {
       Matrix6d H = pass.H;
       if (settings.damping > 0.0) {  // Levenberg-Marquardt style: a degenerate direction gets no step
         H.diagonal().array() += settings.damping * H.trace() / 6.0;
-      } else if (degenerate(pass, pass.H)) {
+      } else if (degenerate(pass, pass.H, basis)) {
         status = IcpStatus::kDiverged;
         break;
       }
       const Eigen::LDLT<Matrix6d> ldlt(H);
       const Vector6d xi = -ldlt.solve(pass.g);
+      if (ldlt.info() != Eigen::Success || !xi.allFinite()) {
+        status = IcpStatus::kDiverged;
+        break;
+      }
+      step = expSe3(xi);
+    } else if (settings.metric == IcpMetric::kPointToPlane) {
+      // Planar: xi = B zeta, so the normal equations become (B^T H B) zeta = -B^T g (3 x 3).
+      Eigen::Matrix3d H = basis.transpose() * pass.H * basis;
+      if (settings.damping > 0.0) {
+        H.diagonal().array() += settings.damping * H.trace() / 3.0;
+      } else if (degenerate(pass, pass.H, basis)) {
+        status = IcpStatus::kDiverged;
+        break;
+      }
+      const Eigen::LDLT<Eigen::Matrix3d> ldlt(H);
+      const Eigen::Vector3d zeta = -ldlt.solve(basis.transpose() * pass.g);
+      const Vector6d xi = basis * zeta;
       if (ldlt.info() != Eigen::Success || !xi.allFinite()) {
         status = IcpStatus::kDiverged;
         break;

@@ -172,6 +172,33 @@ TEST(Tracking, AMovedObjectAmongOthersIsTracked) {
   }
 }
 
+// A tall box (the default scene's cereal: 19 x 7 x 28 cm) facing the camera with its wide face, pushed
+// sideways: that face slides in its own plane, so from identity a free coarse fit can settle with the
+// box tipped (measured here: 6 mm / 2.5 deg off, and the inverse check still passes). Coarse stages
+// kept on the support plane (TrackingSettings::planar, given the table's normal) track it; the fine
+// stages are free.
+TEST(Tracking, ATallBoxSlidingAlongItsWideFaceIsTrackedWithPlanarCoarseStages) {
+  Scene scene = test::singleBoxScene({0.19, 0.07, 0.28});
+  scene.objects[0].T_world_object = fromPose2({0.0, 0.05, -10.0 * kDeg}, 0.14);
+  const Rendered r = renderMotion(scene, 0, pushed(scene.objects[0].T_world_object, 0.07, 0.005, 12.0));
+  const ChangeSets c = computeChangeSets(r.P, r.Q);
+  const Eigen::Vector3d up_camera = r.camera.T_world_camera.linear().transpose() * Vec3::UnitZ();
+  for (const auto planar : {TrackingSettings::Planar::kNone, TrackingSettings::Planar::kCoarse}) {
+    TrackingSettings settings;
+    settings.planar = planar;
+    const TrackingResult t = trackMotion(r.P, r.Q, c.minus, c.plus, Isometry3::Identity(), aboveTable(r.P, r.camera),
+                                         aboveTable(r.Q, r.camera), settings, up_camera);
+    const Error e = motionError(t.T_motion, r);
+    const bool constrained = planar == TrackingSettings::Planar::kCoarse;
+    std::cout << "[ measured ] tall box, 7 cm sideways + 12 deg, " << (constrained ? "planar coarse" : "free")
+              << ": error " << e.mm << " mm, " << e.deg << " deg; " << describe(t) << "\n";
+    if (!constrained) continue;  // reported: what the constraint is for
+    EXPECT_EQ(t.status, TrackingStatus::kOk) << describe(t);
+    EXPECT_LE(e.mm, 3.0);
+    EXPECT_LE(e.deg, 1.0);
+  }
+}
+
 TEST(Tracking, TheStartDoesNotMatterForAFourCentimetrePush) {
   const Scene scene = threeFaceBox(SensorSpec::Noise::kNone);
   const Rendered r = renderMotion(scene, 0, pushed(scene.objects[0].T_world_object, 0.04, 0.0, 10.0));

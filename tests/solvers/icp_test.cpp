@@ -411,6 +411,13 @@ TEST(Icp, SettingsValidate) {
   EXPECT_NE(bad([](IcpSettings& s) { s.metric = static_cast<IcpMetric>(7); }), "");
   EXPECT_NE(bad([](IcpSettings& s) { s.loss = static_cast<RobustLoss>(7); }), "");
   EXPECT_EQ(bad([](IcpSettings& s) { s.max_normal_angle_deg = 180.0; }), "");
+  EXPECT_NE(bad([](IcpSettings& s) { s.planar_normal = Eigen::Vector3d(std::nan(""), 0.0, 1.0); }), "");
+  EXPECT_NE(bad([](IcpSettings& s) {
+              s.planar_normal = Eigen::Vector3d::UnitZ();
+              s.metric = IcpMetric::kPointToPoint;
+            }),
+            "");
+  EXPECT_EQ(bad([](IcpSettings& s) { s.planar_normal = Eigen::Vector3d::UnitZ(); }), "");
 
   BoxCase c(5.0, {0.01, 0.0, 0.0});
   const NearestNeighborTarget with_normals(c.target.points, c.target.normals, 0.05f);
@@ -435,6 +442,75 @@ TEST(Icp, SettingsValidate) {
   s.max_iterations = 100;
   EXPECT_EQ(alignIcp(c.source.points, without_normals, Isometry3::Identity(), s).status, IcpStatus::kOk);
   EXPECT_STREQ(toString(IcpStatus::kDiverged), "diverged");
+}
+
+// Planar motion (IcpSettings::planar_normal): a turn about the support normal and a slide across it
+// is recovered, for a normal along an axis and a slanted one; a motion with a tilt gives the best
+// planar motion: the result never turns the normal nor moves along it.
+TEST(Icp, PlanarStepsRecoverASlideAndTurnAndNeverLeaveThePlane) {
+  for (const Eigen::Vector3d& normal : {Eigen::Vector3d(0.0, 0.0, 1.0), Eigen::Vector3d(0.3, -0.2, 1.0).normalized()}) {
+    SCOPED_TRACE(::testing::Message() << "normal " << normal.transpose());
+    std::mt19937 rng(5);
+    const Cloud target = sampleSurface(box(), 6000, rng);
+    const NearestNeighborTarget search(target.points, target.normals, 0.05f);
+    // Turn 12 deg about the normal through (0.01, 0.02, 0), then slide 2 cm across the normal.
+    const Eigen::Vector3d slide = Eigen::Vector3d(0.02, -0.015, 0.01) - Eigen::Vector3d(0.02, -0.015, 0.01).dot(normal) * normal;
+    const Eigen::Vector3d pivot(0.01, 0.02, 0.0);
+    Isometry3 T_true = Isometry3::Identity();
+    T_true.linear() = Eigen::AngleAxisd(12.0 * kPi / 180.0, normal).toRotationMatrix();
+    T_true.translation() = pivot - T_true.linear() * pivot + slide;
+    Cloud every_third;
+    for (size_t i = 0; i < target.points.size(); i += 3) {
+      every_third.points.push_back(target.points[i]);
+      every_third.normals.push_back(target.normals[i]);
+    }
+    const Cloud source = transformed(every_third, T_true.inverse());
+    IcpSettings settings;
+    settings.planar_normal = 2.5 * normal;  // any length
+    settings.max_iterations = 100;
+    const IcpResult r = alignIcpMultiScale(source.points, search, Isometry3::Identity(), {0.05, 0.01}, settings);
+    EXPECT_EQ(r.status, IcpStatus::kOk);
+    const PoseError e = poseError(r.T_target_source, T_true, source.points);
+    EXPECT_LT(e.rotation_deg, 0.01);
+    EXPECT_LT(e.translation_m, 1e-5);
+
+    // The true motion also tilts 4 deg about an axis across the normal and lifts 3 mm along it.
+    const Eigen::Vector3d across = normal.unitOrthogonal();
+    Isometry3 T_tilted = T_true;
+    T_tilted.linear() = Eigen::AngleAxisd(4.0 * kPi / 180.0, across).toRotationMatrix() * T_true.linear();
+    T_tilted.translation() += 0.003 * normal;
+    const Cloud lifted = transformed(every_third, T_tilted.inverse());
+    const IcpResult planar = alignIcpMultiScale(lifted.points, search, Isometry3::Identity(), {0.05, 0.01}, settings);
+    EXPECT_NEAR((planar.T_target_source.linear() * normal - normal).norm(), 0.0, 1e-9);
+    EXPECT_NEAR(planar.T_target_source.translation().dot(normal), 0.0, 1e-9);
+    // Free, the same start finds the tilt.
+    settings.planar_normal.setZero();
+    const IcpResult free = alignIcpMultiScale(lifted.points, search, Isometry3::Identity(), {0.05, 0.01}, settings);
+    EXPECT_LT(poseError(free.T_target_source, T_tilted, lifted.points).rotation_deg, 0.01);
+  }
+}
+
+// A plane seen with its own normal as the planar normal: every planar direction slides.
+TEST(Icp, PlanarOnAPlaneIsDegenerate) {
+  std::vector<Eigen::Vector3f> plane, normals;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) {
+      plane.emplace_back(0.004f * static_cast<float>(i) - 0.08f, 0.004f * static_cast<float>(j) - 0.08f, 0.0f);
+      normals.emplace_back(0.0f, 0.0f, 1.0f);
+    }
+  const NearestNeighborTarget search(plane, normals, 0.05f);
+  std::vector<Eigen::Vector3f> source;
+  for (const auto& p : plane) source.push_back(p + Eigen::Vector3f(0.001f, 0.0005f, 0.0f));
+  IcpSettings settings;
+  settings.planar_normal = Eigen::Vector3d::UnitZ();
+  const IcpResult r = alignIcp(source, search, Isometry3::Identity(), settings);
+  EXPECT_EQ(r.status, IcpStatus::kDiverged);
+  EXPECT_EQ(r.iterations, 0);
+  // Damped, it takes no step along the sliding directions instead.
+  settings.damping = 1e-6;
+  const IcpResult damped = alignIcp(source, search, Isometry3::Identity(), settings);
+  EXPECT_NE(damped.status, IcpStatus::kDiverged);
+  EXPECT_LT(damped.T_target_source.translation().norm(), 1e-6);
 }
 
 TEST(Icp, MultiScaleChainsStagesAndReachesWhatOneFineStageCannot) {

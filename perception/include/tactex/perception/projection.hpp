@@ -13,7 +13,8 @@
 namespace tactex::perception {
 
 struct ProjectionSettings {
-  double splat_size = 0.003;        // m: each model point covers a square of this edge (>= 1 px)
+  double splat_size = 0.002;        // m: each model point covers a square of this edge (>= 1 px); the
+                                    // models' default voxel: wider splats only grow the silhouette
   double occlusion_tolerance = 0.01;  // m: where the observed depth is closer than the model's by more,
                                       // something else stands in front: not the object. <= 0: off
   int close_radius = 1;             // px: morphological closing of the mask (fills splat gaps); 0 off

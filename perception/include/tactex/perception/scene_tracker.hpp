@@ -23,7 +23,7 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   ChangeSetSettings change_sets;
   TrackingSettings tracking;
   ObjectModelSettings model;
-  ProjectionSettings projection;
+  ProjectionSettings projection;  // splats are at least model.voxel wide
   double support_margin = 0.008;  // m: points this close to the plane are support, never matched by ICP
   int min_moved_pixels = 150;     // fewer changed pixels on any object: nothing moved
   int min_component_pixels = 12;  // changed regions (8-connected) smaller than this are flicker

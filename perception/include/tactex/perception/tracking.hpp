@@ -51,6 +51,12 @@ struct TrackingSettings {
   bool check_inverse = true;
   int check_min_points = 600;          // a C+ smaller than this (or min_points) skips the check: too little to hold a motion
   double check_max_distance = 0.03;    // m: the check (from T_forward^-1) skips coarse stages wider than this
+  enum class Planar { kNone, kCoarse, kAll };
+  Planar planar = Planar::kCoarse;  // stages whose steps keep the object on its support (turns about the
+                                   // support normal, slides across it: IcpSettings::planar_normal) when
+                                   // trackMotion is given the normal; later stages are free (6 DoF).
+                                   // Coarse: a wide face sliding in its own plane (a tall box pushed
+                                   // sideways) otherwise lets the far-off start tip it over
   bool average_directions = true;      // when the check passes with a loop angle below average_max_loop_deg,
   double average_max_loop_deg = 3.0;   // T is the midpoint of T_forward and T_backward^-1 (a turn about a
                                        // symmetry axis, larger, is not averaged: the forward one is kept)
@@ -88,9 +94,12 @@ struct TrackingResult {
 /// `minus` (C-, pixels of P) is matched against Q and `plus` (C+, pixels of Q) against P, from
 /// `T_initial` (identity, or the object's previous motion; never the commanded push). `use_P` /
 /// `use_Q` (per pixel, or empty) say which view pixels may be matched: e.g. not the support plane.
+/// `support_normal` (camera frame; zero when unknown) is the plane the object rests on, for
+/// TrackingSettings::planar.
 TrackingResult trackMotion(const Observation& P, const Observation& Q, const std::vector<std::uint32_t>& minus,
                            const std::vector<std::uint32_t>& plus, const Isometry3& T_initial,
                            const std::vector<std::uint8_t>& use_P, const std::vector<std::uint8_t>& use_Q,
-                           const TrackingSettings& settings = {});
+                           const TrackingSettings& settings = {},
+                           const Eigen::Vector3d& support_normal = Eigen::Vector3d::Zero());
 
 }  // namespace tactex::perception

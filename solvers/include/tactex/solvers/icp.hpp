@@ -47,6 +47,10 @@ struct IcpSettings {
                                             // of ending kDiverged (coarse stages far from the answer)
   double max_normal_angle_deg = 0.0;        // deg; > 0 and source normals given: reject pairs whose
                                             // normals differ more (after transforming the source's)
+  Eigen::Vector3d planar_normal = Eigen::Vector3d::Zero();  // (target frame) non-zero: point-to-plane
+                                            // steps only turn about this direction and translate across
+                                            // it, the 3 degrees of freedom of an object sliding on a
+                                            // support plane with this normal (any length; 0: all six)
 
   std::string validate() const;  // "" when usable
 };
