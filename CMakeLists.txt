@@ -29,6 +29,7 @@ add_subdirectory(models)
 add_subdirectory(solvers)
 add_subdirectory(sim)
 add_subdirectory(perception)
+add_subdirectory(planning)
 add_subdirectory(apps)
 
 if(TACTEX_BUILD_TESTS)
