@@ -5,4 +5,6 @@ file(GLOB PLANNING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c
 tactex_library(planning
   SOURCES ${PLANNING_SOURCES}
   PUBLIC_DEPS tactex::models tactex::solvers
-  PRIVATE_DEPS tactex::dep::opencv)  # Delaunay (Subdiv2D), rasterisation, distance transform
+  PRIVATE_DEPS tactex::dep::opencv  # Delaunay (Subdiv2D), rasterisation, distance transform
+               fcl PkgConfig::CCD  # exact collision checks (GJK / EPA)
+               NLopt::nlopt)       # the continuous planner

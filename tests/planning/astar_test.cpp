@@ -4,6 +4,7 @@
 #include "problems.hpp"
 
 #include <tactex/planning/astar.hpp>
+#include <tactex/planning/collision.hpp>
 
 #include <gtest/gtest.h>
 
@@ -55,6 +56,11 @@ TEST(AStar, CanonicalProblemsGiveAdmissibleGoalsAndPaths) {
     const PlanResult r = AStarPlanner().plan(field);
     ASSERT_EQ(r.status, PlanStatus::kOk) << toString(r.status);
     expectValidPath(field, r);
+    // FCL: the path never overlaps anything, and the goal keeps the clearance to within the raster's
+    // cell.
+    const SceneCollision fcl(c.problem);
+    EXPECT_TRUE(fcl.pathFree(r.path, 0.0, 0.005));
+    EXPECT_GE(fcl.signedDistance(r.goal), s.clearance - std::sqrt(2.0) * s.cell);
     EXPECT_LE(r.goal_potential, field.potential(field.index(0, 0, 0)) + 1e-9);
     const double reach = (Vec2(r.goal.x, r.goal.y) - c.problem.reach.base).norm();
     EXPECT_LE(reach, c.problem.reach.max + 1e-9);
