@@ -3,4 +3,5 @@
 file(GLOB SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 tactex_library(solvers
   SOURCES ${SOLVERS_SOURCES}
-  PUBLIC_DEPS tactex::models)
+  PUBLIC_DEPS tactex::models
+  PRIVATE_DEPS NLopt::nlopt)  # constrained_minimize

@@ -77,7 +77,83 @@ const char* toString(PlanStatus status) {
   return "unknown";
 }
 
-PlanResult AStarPlanner::plan(const PotentialField& field) const {
+std::vector<std::uint8_t> connectedFrom(const PotentialField& field, size_t start) {
+  const ConfigurationGraph graph(field);
+  std::array<size_t, 10> to{};
+  std::array<double, 10> length{};
+  std::vector<std::uint8_t> seen(field.size(), 0);
+  if (!field.admissible(start)) return seen;
+  std::vector<size_t> stack{start};
+  seen[start] = 1;
+  while (!stack.empty()) {
+    const size_t node = stack.back();
+    stack.pop_back();
+    const int n = graph.neighbours(node, to, length);
+    for (int e = 0; e < n; ++e) {
+      const size_t m = to[static_cast<size_t>(e)];
+      if (!seen[m]) {
+        seen[m] = 1;
+        stack.push_back(m);
+      }
+    }
+  }
+  return seen;
+}
+
+bool searchPath(const PotentialField& field, size_t start, size_t goal, std::vector<size_t>& path, double& cost,
+                long& expansions) {
+  const ConfigurationGraph graph(field);
+  std::array<size_t, 10> to{};
+  std::array<double, 10> length{};
+  std::vector<double> g(field.size(), std::numeric_limits<double>::infinity());
+  std::vector<std::int32_t> parent(field.size(), -1);
+  std::vector<std::uint8_t> closed(field.size(), 0);
+  using Entry = std::pair<double, size_t>;  // (f, node): ties broken by the node index
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  g[start] = 0.0;
+  open.emplace(graph.heuristic(start, goal), start);
+  const long budget = field.settings().max_expansions;
+  expansions = 0;
+  while (!open.empty()) {
+    const size_t node = open.top().second;
+    open.pop();
+    if (closed[node]) continue;
+    closed[node] = 1;
+    if (node == goal) {
+      path.clear();
+      for (std::int64_t n = static_cast<std::int64_t>(goal); n >= 0; n = parent[static_cast<size_t>(n)])
+        path.push_back(static_cast<size_t>(n));
+      std::reverse(path.begin(), path.end());
+      cost = g[goal];
+      return true;
+    }
+    if (++expansions > budget) return false;
+    const int n = graph.neighbours(node, to, length);
+    for (int e = 0; e < n; ++e) {
+      const size_t m = to[static_cast<size_t>(e)];
+      if (closed[m]) continue;
+      const double candidate = g[node] + graph.cost(length[static_cast<size_t>(e)], m);  // Eq. 4.11, corrected
+      if (candidate < g[m]) {
+        g[m] = candidate;
+        parent[m] = static_cast<std::int32_t>(node);
+        open.emplace(candidate + graph.heuristic(m, goal), m);  // Eq. 4.12, corrected
+      }
+    }
+  }
+  return false;
+}
+
+namespace {
+
+Configuration nodeConfiguration(const PotentialField& field, size_t node) {
+  const size_t nx = static_cast<size_t>(field.nx()), ny = static_cast<size_t>(field.ny());
+  return field.configuration(static_cast<int>(node % nx), static_cast<int>((node / nx) % ny),
+                             static_cast<int>(node / (nx * ny)));
+}
+
+}  // namespace
+
+PlanResult AStarPlanner::plan(const PotentialField& field, const SceneCollision& collision) const {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   r.start = field.start();
@@ -91,84 +167,26 @@ PlanResult AStarPlanner::plan(const PotentialField& field) const {
   if (!field.cellOf(field.start(), si, sj, sk)) return finish(PlanStatus::kStartInvalid);
   const size_t start = field.index(si, sj, sk);
   if (!field.admissible(start)) return finish(PlanStatus::kStartInvalid);
-  const ConfigurationGraph graph(field);
-  std::array<size_t, 10> to{};
-  std::array<double, 10> length{};
   // The goal (thesis Sec. 4.1.2: the configuration of lowest potential) among the configurations
   // the start connects to: a lower one in a pocket the object cannot get to is no goal.
-  std::vector<std::uint8_t> seen(field.size(), 0);
+  const std::vector<std::uint8_t> connected = connectedFrom(field, start);
   size_t goal = start;
-  {
-    std::vector<size_t> stack{start};
-    seen[start] = 1;
-    while (!stack.empty()) {
-      const size_t node = stack.back();
-      stack.pop_back();
-      if (field.potential(node) < field.potential(goal) ||
-          (field.potential(node) == field.potential(goal) && node < goal))
-        goal = node;
-      const int n = graph.neighbours(node, to, length);
-      for (int e = 0; e < n; ++e) {
-        const size_t m = to[static_cast<size_t>(e)];
-        if (!seen[m]) {
-          seen[m] = 1;
-          stack.push_back(m);
-        }
-      }
-    }
-  }
+  for (size_t n = 0; n < field.size(); ++n)
+    if (connected[n] && field.potential(n) < field.potential(goal)) goal = n;
   if (goal == start) return finish(PlanStatus::kNoAdmissibleGoal);  // nowhere better to go
-  r.goal = field.configuration(static_cast<int>(goal % static_cast<size_t>(field.nx())),
-                               static_cast<int>((goal / static_cast<size_t>(field.nx())) % static_cast<size_t>(field.ny())),
-                               static_cast<int>(goal / (static_cast<size_t>(field.nx()) * static_cast<size_t>(field.ny()))));
+  r.goal = nodeConfiguration(field, goal);
   r.goal_potential = field.potential(goal);
-
-  std::vector<double> g(field.size(), std::numeric_limits<double>::infinity());
-  std::vector<std::int32_t> parent(field.size(), -1);
-  std::vector<std::uint8_t> closed(field.size(), 0);
-  using Entry = std::pair<double, size_t>;  // (f, node): ties broken by the node index
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  g[start] = 0.0;
-  open.emplace(graph.heuristic(start, goal), start);
-  const long budget = field.settings().max_expansions;
-  bool reached = false;
-  while (!open.empty()) {
-    const size_t node = open.top().second;
-    open.pop();
-    if (closed[node]) continue;
-    closed[node] = 1;
-    if (node == goal) {
-      reached = true;
-      break;
-    }
-    if (++r.iterations > budget) break;
-    const int n = graph.neighbours(node, to, length);
-    for (int e = 0; e < n; ++e) {
-      const size_t m = to[static_cast<size_t>(e)];
-      if (closed[m]) continue;
-      const double candidate = g[node] + graph.cost(length[static_cast<size_t>(e)], m);  // Eq. 4.11, corrected
-      if (candidate < g[m]) {
-        g[m] = candidate;
-        parent[m] = static_cast<std::int32_t>(node);
-        open.emplace(candidate + graph.heuristic(m, goal), m);
-      }
-    }
-  }
-  if (!reached) return finish(PlanStatus::kBudgetExhausted);  // the goal is connected: only the budget stops it
-  r.path_cost = g[goal];
-  for (std::int64_t n = static_cast<std::int64_t>(goal); n >= 0; n = parent[static_cast<size_t>(n)]) {
-    const size_t u = static_cast<size_t>(n);
-    const size_t nx = static_cast<size_t>(field.nx()), ny = static_cast<size_t>(field.ny());
-    r.path.push_back(field.configuration(static_cast<int>(u % nx), static_cast<int>((u / nx) % ny), static_cast<int>(u / (nx * ny))));
-  }
-  std::reverse(r.path.begin(), r.path.end());
+  std::vector<size_t> nodes;
+  if (!searchPath(field, start, goal, nodes, r.path_cost, r.iterations)) return finish(PlanStatus::kBudgetExhausted);
+  for (const size_t n : nodes) r.path.push_back(nodeConfiguration(field, n));
   r.path.front() = r.start;  // the exact start, not its cell's centre
+  checkPlan(collision, r);
   return finish(PlanStatus::kOk);
 }
 
-std::unique_ptr<PushPlanner> makePlanner(const PlannerSettings& settings) {
-  if (settings.kind == "astar") return std::make_unique<AStarPlanner>();
-  throw std::invalid_argument("makePlanner: unknown planner '" + settings.kind + "' (allowed: astar)");
+void checkPlan(const SceneCollision& collision, PlanResult& result) {
+  result.path_free = collision.pathFree(result.path, 0.0, 0.005);
+  result.goal_clearance = collision.signedDistance(result.goal);
 }
 
 }  // namespace tactex::planning

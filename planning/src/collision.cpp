@@ -96,6 +96,45 @@ std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec2>& poly
   return out;
 }
 
+std::vector<std::vector<int>> convexPieces(const std::vector<Vec2>& polygon) {
+  std::vector<std::vector<int>> pieces;
+  for (const auto& t : triangulatePolygon(polygon)) pieces.push_back({t[0], t[1], t[2]});
+  const auto convex = [&](const std::vector<int>& p) {
+    for (size_t i = 0; i < p.size(); ++i) {
+      const Vec2& a = polygon[static_cast<size_t>(p[i])];
+      const Vec2& b = polygon[static_cast<size_t>(p[(i + 1) % p.size()])];
+      const Vec2& c = polygon[static_cast<size_t>(p[(i + 2) % p.size()])];
+      if (cross(b - a, c - b) < -1e-12) return false;
+    }
+    return true;
+  };
+  // Merge across a shared diagonal (a -> b in one piece, b -> a in the other) while convex; repeat
+  // until no merge is left.
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t p = 0; p < pieces.size() && !merged; ++p)
+      for (size_t q = p + 1; q < pieces.size() && !merged; ++q) {
+        const std::vector<int>& P = pieces[p];
+        const std::vector<int>& Q = pieces[q];
+        for (size_t i = 0; i < P.size() && !merged; ++i) {
+          const int a = P[i], b = P[(i + 1) % P.size()];
+          const auto it = std::find(Q.begin(), Q.end(), b);
+          if (it == Q.end() || Q[static_cast<size_t>(it - Q.begin() + 1) % Q.size()] != a) continue;
+          // P from b around to a, then Q from a around to b, without repeating a and b.
+          std::vector<int> joined;
+          for (size_t k = 0; k < P.size(); ++k) joined.push_back(P[(i + 1 + k) % P.size()]);  // b .. a
+          const size_t qa = static_cast<size_t>(it - Q.begin() + 1) % Q.size();              // a in Q
+          for (size_t k = 1; k + 1 < Q.size(); ++k) joined.push_back(Q[(qa + k) % Q.size()]);  // after a .. before b
+          if (!convex(joined)) continue;
+          pieces[p] = std::move(joined);
+          pieces.erase(pieces.begin() + static_cast<long>(q));
+          merged = true;
+        }
+      }
+  }
+  return pieces;
+}
+
 struct SceneCollision::Impl {
   Vec2 centre;
   double radius = 0.0;
@@ -153,10 +192,12 @@ SceneCollision::SceneCollision(const PlanningProblem& problem) : impl_(std::make
     addObstacle(std::make_shared<fcl::Boxd>(length, kOutside, kHeight), T);
   }
   w.obstacles.setup();
-  // The object: triangles of its hull.
+  // The object: convex pieces of its hull.
   const std::vector<Vec2>& hull = problem.object.hull;
-  for (const auto& t : triangulatePolygon(hull)) {
-    auto g = prism({hull[static_cast<size_t>(t[0])], hull[static_cast<size_t>(t[1])], hull[static_cast<size_t>(t[2])]});
+  for (const auto& piece : convexPieces(hull)) {
+    std::vector<Vec2> outline;
+    for (const int v : piece) outline.push_back(hull[static_cast<size_t>(v)]);
+    auto g = prism(outline);
     w.geometries.push_back(g);
     w.object_pieces.push_back(std::make_unique<fcl::CollisionObjectd>(g, fcl::Transform3d::Identity()));
     w.object.registerObject(w.object_pieces.back().get());
@@ -191,6 +232,8 @@ double SceneCollision::polygonDistance(const std::vector<Vec2>& convex_polygon) 
   one.setup();
   return impl_->distanceTo(one);
 }
+
+const Reach& SceneCollision::reach() const { return impl_->reach; }
 
 bool SceneCollision::inReach(const Configuration& c) const {
   const double r = (Vec2(c.x, c.y) - impl_->reach.base).norm();

@@ -77,6 +77,8 @@ std::string PlannerSettings::validate() const {
   if (!(clearance >= 0.0 && std::isfinite(clearance))) return "clearance must be >= 0";
   if (!(astar_epsilon > 0.0 && std::isfinite(astar_epsilon))) return "astar_epsilon must be positive";
   if (max_expansions < 1) return "max_expansions must be >= 1";
+  if (nlopt_global_evaluations < 0 || nlopt_local_evaluations < 1)
+    return "nlopt_global_evaluations must be >= 0 and nlopt_local_evaluations >= 1";
   return "";
 }
 
@@ -250,6 +252,18 @@ double PotentialField::repulsive(const Configuration& c) const {
       sum += w * value;
     }
   return sum;
+}
+
+double PotentialField::clearanceAt(const Configuration& c) const {
+  int i = 0, j = 0, k = 0;
+  cellOf(c, i, j, k);
+  const double u = (c.x - origin_.x()) / settings_.cell - 0.5, v = (c.y - origin_.y()) / settings_.cell - 0.5;
+  const int i0 = static_cast<int>(std::floor(u)), j0 = static_cast<int>(std::floor(v));
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int dj = 0; dj <= 1; ++dj)
+    for (int di = 0; di <= 1; ++di)
+      smallest = contains(i0 + di, j0 + dj) ? std::min<double>(smallest, clearance_[index(i0 + di, j0 + dj, k)]) : 0.0;
+  return smallest;
 }
 
 }  // namespace tactex::planning

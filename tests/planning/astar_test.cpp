@@ -53,12 +53,13 @@ TEST(AStar, CanonicalProblemsGiveAdmissibleGoalsAndPaths) {
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
     const PotentialField field(c.problem, s);
-    const PlanResult r = AStarPlanner().plan(field);
+    const SceneCollision fcl(c.problem);
+    const PlanResult r = AStarPlanner().plan(field, fcl);
     ASSERT_EQ(r.status, PlanStatus::kOk) << toString(r.status);
     expectValidPath(field, r);
     // FCL: the path never overlaps anything, and the goal keeps the clearance to within the raster's
     // cell.
-    const SceneCollision fcl(c.problem);
+    EXPECT_TRUE(r.path_free);
     EXPECT_TRUE(fcl.pathFree(r.path, 0.0, 0.005));
     EXPECT_GE(fcl.signedDistance(r.goal), s.clearance - std::sqrt(2.0) * s.cell);
     EXPECT_LE(r.goal_potential, field.potential(field.index(0, 0, 0)) + 1e-9);
@@ -75,14 +76,14 @@ TEST(AStar, TheWallSideIsAvoidedAndTheNarrowPassageIsTakenOut) {
   const PlannerSettings s;
   {
     const PotentialField field(test::wallOnOneSide(), s);
-    const PlanResult r = AStarPlanner().plan(field);
+    const PlanResult r = AStarPlanner().plan(field, SceneCollision(test::wallOnOneSide()));
     ASSERT_EQ(r.status, PlanStatus::kOk);
     for (const Configuration& c : r.path) EXPECT_LT(c.x, 0.09 - 0.01);  // never through the wall
     EXPECT_LT(r.goal.x, 0.0);  // away from it: more clearance
   }
   {
     const PotentialField field(test::narrowPassage(), s);
-    const PlanResult r = AStarPlanner().plan(field);
+    const PlanResult r = AStarPlanner().plan(field, SceneCollision(test::narrowPassage()));
     ASSERT_EQ(r.status, PlanStatus::kOk);
     // Out of the pocket (x in [-0.09, 0.09], y in [-0.005, 0.105]) through its open -x side: the
     // path's cells are admissible, so it crosses no wall, and it passes the mouth.
@@ -107,13 +108,14 @@ TEST(AStar, StatusesForAnObjectThatCannotMoveAndAnInvalidStart) {
     std::array<double, 10> length{};
     ASSERT_EQ(ConfigurationGraph(stuck).neighbours(stuck.index(i, j, k), to, length), 0);
   }
-  EXPECT_EQ(AStarPlanner().plan(stuck).status, PlanStatus::kNoAdmissibleGoal);
+  EXPECT_EQ(AStarPlanner().plan(stuck, SceneCollision(test::cannotMove())).status, PlanStatus::kNoAdmissibleGoal);
   PlanningProblem blocked = test::emptyTable();
   blocked.obstacle_points = {blocked.object.centre + Vec2(0.01, 0.0)};  // something under the object
-  EXPECT_EQ(AStarPlanner().plan(PotentialField(blocked, s)).status, PlanStatus::kStartInvalid);
+  EXPECT_EQ(AStarPlanner().plan(PotentialField(blocked, s), SceneCollision(blocked)).status, PlanStatus::kStartInvalid);
   PlannerSettings tiny = s;
   tiny.max_expansions = 3;
-  EXPECT_EQ(AStarPlanner().plan(PotentialField(test::emptyTable(), tiny)).status, PlanStatus::kBudgetExhausted);
+  EXPECT_EQ(AStarPlanner().plan(PotentialField(test::emptyTable(), tiny), SceneCollision(test::emptyTable())).status,
+            PlanStatus::kBudgetExhausted);
   EXPECT_STREQ(makePlanner(s)->name(), "astar");
 }
 

@@ -26,6 +26,22 @@ TEST(Triangulation, EarClippingCoversAConcavePolygon) {
   EXPECT_NEAR(area, signedArea(L), 1e-12);
 }
 
+TEST(Triangulation, ConvexPiecesMergeTrianglesWhileConvex) {
+  const std::vector<Vec2> L = {{0, 0}, {0.16, 0}, {0.16, 0.06}, {0.06, 0.06}, {0.06, 0.16}, {0, 0.16}};
+  const auto pieces = convexPieces(L);
+  EXPECT_EQ(pieces.size(), 2u);  // an L needs two
+  double area = 0.0;
+  for (const auto& p : pieces) {
+    std::vector<Vec2> outline;
+    for (const int v : p) outline.push_back(L[static_cast<size_t>(v)]);
+    area += signedArea(outline);
+  }
+  EXPECT_NEAR(area, signedArea(L), 1e-12);
+  // A rectangle with extra vertices along its sides: one piece.
+  const std::vector<Vec2> rectangle = {{0, 0}, {0.05, 0}, {0.1, 0}, {0.1, 0.03}, {0.1, 0.06}, {0.05, 0.06}, {0, 0.06}, {0, 0.03}};
+  EXPECT_EQ(convexPieces(rectangle).size(), 1u);
+}
+
 TEST(SceneCollision, DistancesToTheTableEdgeAWallAndOverlaps) {
   const PlanningProblem empty = test::emptyTable({0.0, 0.05});
   const SceneCollision free_table(empty);
@@ -46,7 +62,7 @@ TEST(SceneCollision, DistancesToTheTableEdgeAWallAndOverlaps) {
   // Reach: the base is at (0, -0.55), 0.25 .. 0.85 m.
   EXPECT_FALSE(walled.admissible({-0.5, 0.3, 0.0}, 0.0));
   EXPECT_GT(walled.queries(), 0);
-  EXPECT_GT(walled.objectPieces(), 1u);
+  EXPECT_EQ(walled.objectPieces(), 1u);  // a box: one convex piece
 }
 
 TEST(SceneCollision, PathsThroughAWallAreNotFreeAroundItAre) {

@@ -18,6 +18,8 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace tactex::planning {
 
@@ -39,10 +41,17 @@ class ConfigurationGraph {
   double radius_;
 };
 
+/// Per grid node: 1 where the configuration connects to `start` through admissible neighbours.
+std::vector<std::uint8_t> connectedFrom(const PotentialField& field, size_t start);
+
+/// A* from `start` to `goal` (grid nodes); false when the budget runs out first or no path exists.
+bool searchPath(const PotentialField& field, size_t start, size_t goal, std::vector<size_t>& path, double& cost,
+                long& expansions);
+
 class AStarPlanner final : public PushPlanner {
  public:
   const char* name() const override { return "astar"; }
-  PlanResult plan(const PotentialField& field) const override;
+  PlanResult plan(const PotentialField& field, const SceneCollision& collision) const override;
 };
 
 }  // namespace tactex::planning

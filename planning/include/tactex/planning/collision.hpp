@@ -2,7 +2,7 @@
 // Exact collision checks for push planning with FCL (signed distances by libccd's GJK / EPA): what the
 // potential field's raster approximates. Footprints are extruded to prisms of one common height, so
 // 3D distances between them are the 2D distances on the plane.
-//  - the object: its concave hull cut into triangles (ear clipping), one convex prism each;
+//  - the object: its concave hull cut into convex pieces (convexPieces), one prism each;
 //  - obstacles: the obstacle points (thinned on a 5 mm grid) as points, the other footprints as the
 //    prisms of their convex hulls (conservative), the outside of the table (its convex hull) as one
 //    large box beyond each edge.
@@ -31,6 +31,7 @@ class SceneCollision {
   /// obstacles (the object itself is not one).
   double polygonDistance(const std::vector<Vec2>& convex_polygon) const;
   bool inReach(const Configuration& c) const;
+  const Reach& reach() const;
   /// Clear by `margin` (m) and in reach.
   bool admissible(const Configuration& c, double margin) const { return inReach(c) && signedDistance(c) >= margin; }
   /// Every configuration along the path (linearly between its points, sampled every `step` m of
@@ -38,7 +39,7 @@ class SceneCollision {
   /// the segment that is not.
   bool pathFree(const std::vector<Configuration>& path, double margin, double step, size_t* first_bad = nullptr) const;
 
-  size_t objectPieces() const;  // triangles of the object's hull
+  size_t objectPieces() const;  // convex pieces of the object's hull
   size_t obstacles() const;     // collision objects standing for obstacles
   long queries() const { return queries_; }  // signedDistance calls so far
 
@@ -50,5 +51,10 @@ class SceneCollision {
 
 /// Triangles (index triples, counter-clockwise) of a simple counter-clockwise polygon, by ear clipping.
 std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec2>& polygon);
+
+/// Convex pieces (vertex index lists, counter-clockwise) covering a simple counter-clockwise polygon:
+/// its ear-clipping triangles merged across every diagonal whose removal keeps the union convex
+/// (Hertel and Mehlhorn; at most four times the fewest pieces possible). A rectangle is one piece.
+std::vector<std::vector<int>> convexPieces(const std::vector<Vec2>& polygon);
 
 }  // namespace tactex::planning

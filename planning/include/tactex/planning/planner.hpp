@@ -3,6 +3,7 @@
 // a PotentialField. One interface, chosen by name (`planner.kind`), in the style of OMPL's planners:
 // a status enum says why there is no plan.
 
+#include <tactex/planning/collision.hpp>
 #include <tactex/planning/potential.hpp>
 
 #include <memory>
@@ -26,6 +27,8 @@ struct PlanResult {
   double goal_potential = 0.0;       // U at the goal, unshifted (PotentialField::potentialAt or the grid's)
   std::vector<Configuration> path;   // start .. goal
   double path_cost = 0.0;            // the planner's own cost of the path
+  bool path_free = false;            // FCL: the path (sampled every 5 mm) overlaps nothing
+  double goal_clearance = 0.0;       // m, FCL: signed distance of the footprint at the goal
   long iterations = 0;               // A*: nodes expanded; NLopt: objective evaluations
   double seconds = 0.0;
 };
@@ -34,10 +37,14 @@ class PushPlanner {
  public:
   virtual ~PushPlanner() = default;
   virtual const char* name() const = 0;
-  virtual PlanResult plan(const PotentialField& field) const = 0;
+  /// The field and the FCL checker must describe the same problem.
+  virtual PlanResult plan(const PotentialField& field, const SceneCollision& collision) const = 0;
 };
 
 /// The planner named by settings.kind ("astar" or "nlopt").
 std::unique_ptr<PushPlanner> makePlanner(const PlannerSettings& settings);
+
+/// FCL's verdict on a plan: fills path_free and goal_clearance (used by both planners).
+void checkPlan(const SceneCollision& collision, PlanResult& result);
 
 }  // namespace tactex::planning

@@ -30,6 +30,8 @@ struct PlannerSettings {
   double clearance = 0.01;      // m: obstacles (points, other footprints) are grown by this
   double astar_epsilon = 0.01;  // m: A* edge cost = length * (U - U_min + epsilon) (> 0: see astar.hpp)
   long max_expansions = 5000000;  // A*: nodes expanded at most (budget exhausted beyond)
+  int nlopt_global_evaluations = 600;  // NLopt: ORIG_DIRECT_L evaluations (the global stage) ...
+  int nlopt_local_evaluations = 150;   // ... and COBYLA's from the current pose and from DIRECT's best
   std::string validate() const;   // "" when usable
 };
 
@@ -65,6 +67,9 @@ class PotentialField {
   double attractive(const Configuration& c) const;
   double repulsive(const Configuration& c) const;
   double potentialAt(const Configuration& c) const { return repulsive(c) + attractive(c); }
+  /// The raster's clearance d (Eq. 4.3) near c: the smallest of the four cells around (x, y) in the
+  /// nearest slice (0 off the grid or next to an inadmissible cell).
+  double clearanceAt(const Configuration& c) const;
 
   bool hasAdmissible() const { return admissible_count_ > 0; }
   size_t admissibleCount() const { return admissible_count_; }
