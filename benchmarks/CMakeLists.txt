@@ -24,3 +24,9 @@ tactex_warnings(tactex_bench_icp)
 add_executable(tactex_bench_tracking bench_tracking.cpp)
 target_link_libraries(tactex_bench_tracking PRIVATE tactex::perception tactex::sim tactex_test_fixtures benchmark::benchmark)
 tactex_warnings(tactex_bench_tracking)
+
+# Planning one push on the default scene; reads tests/planning/problems.hpp.
+add_executable(tactex_bench_planning bench_planning.cpp)
+target_include_directories(tactex_bench_planning PRIVATE ${PROJECT_SOURCE_DIR}/tests/planning)
+target_link_libraries(tactex_bench_planning PRIVATE tactex::planning tactex_test_fixtures benchmark::benchmark)
+tactex_warnings(tactex_bench_planning)

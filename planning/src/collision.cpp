@@ -25,6 +25,8 @@ namespace {
 constexpr double kHeight = 0.1;       // m: every prism spans z in [0, kHeight]
 constexpr double kPointRadius = 1e-4;  // m: obstacle points as tiny spheres at mid height
 constexpr double kOutside = 2.0;       // m: depth of the boxes beyond the table's edges
+constexpr double kSimplify = 0.001;    // m: outlines simplified this much (FCL's support search is
+                                       // linear in a convex's vertices)
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -176,7 +178,7 @@ SceneCollision::SceneCollision(const PlanningProblem& problem) : impl_(std::make
     addObstacle(sphere, T);
   }
   for (const auto& polygon : problem.obstacle_polygons) {
-    const Polygon2 hull = convexHull(polygon);
+    const Polygon2 hull = convexHull(simplifyPolygon(convexHull(polygon), kSimplify));
     if (hull.size() >= 3) addObstacle(prism(hull), fcl::Transform3d::Identity());
   }
   const Polygon2 table = convexHull(problem.table);
@@ -193,7 +195,7 @@ SceneCollision::SceneCollision(const PlanningProblem& problem) : impl_(std::make
   }
   w.obstacles.setup();
   // The object: convex pieces of its hull.
-  const std::vector<Vec2>& hull = problem.object.hull;
+  const std::vector<Vec2> hull = simplifyPolygon(problem.object.hull, kSimplify);
   for (const auto& piece : convexPieces(hull)) {
     std::vector<Vec2> outline;
     for (const int v : piece) outline.push_back(hull[static_cast<size_t>(v)]);

@@ -100,6 +100,61 @@ std::vector<Vec2> transformPolygon(const std::vector<Vec2>& polygon, const Vec2&
 
 namespace {
 
+double segmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double t = ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+/// Douglas-Peucker on the open chain polygon[first..last] (indices modulo n), marking kept vertices.
+void douglasPeucker(const std::vector<Vec2>& polygon, size_t first, size_t last, double tolerance,
+                    std::vector<std::uint8_t>& keep) {
+  const size_t n = polygon.size();
+  double worst = -1.0;
+  size_t worst_k = first;
+  for (size_t k = (first + 1) % n; k != last; k = (k + 1) % n) {
+    const double d = segmentDistance(polygon[k], polygon[first], polygon[last]);
+    if (d > worst) {
+      worst = d;
+      worst_k = k;
+    }
+  }
+  if (worst <= tolerance) return;
+  keep[worst_k] = 1;
+  douglasPeucker(polygon, first, worst_k, tolerance, keep);
+  douglasPeucker(polygon, worst_k, last, tolerance, keep);
+}
+
+}  // namespace
+
+std::vector<Vec2> simplifyPolygon(const std::vector<Vec2>& polygon, double tolerance) {
+  const size_t n = polygon.size();
+  if (n <= 3) return polygon;
+  size_t a = 0, b = 0;
+  double farthest = -1.0;
+  for (size_t i = 0; i < n; ++i)
+    if ((polygon[i] - polygon[0]).norm() > farthest) {
+      farthest = (polygon[i] - polygon[0]).norm();
+      b = i;
+    }
+  farthest = -1.0;
+  for (size_t i = 0; i < n; ++i)
+    if ((polygon[i] - polygon[b]).norm() > farthest) {
+      farthest = (polygon[i] - polygon[b]).norm();
+      a = i;
+    }
+  std::vector<std::uint8_t> keep(n, 0);
+  keep[a] = keep[b] = 1;
+  douglasPeucker(polygon, a, b, tolerance, keep);
+  douglasPeucker(polygon, b, a, tolerance, keep);
+  std::vector<Vec2> out;
+  for (size_t i = 0; i < n; ++i)
+    if (keep[i]) out.push_back(polygon[i]);
+  return out.size() >= 3 ? out : polygon;
+}
+
+namespace {
+
 /// One point per occupied grid cell (the cell's mean), in a fixed order (by cell key).
 std::vector<Vec2> thinned(const std::vector<Vec2>& points, double grid) {
   std::map<std::pair<std::int64_t, std::int64_t>, std::pair<Vec2, int>> cells;

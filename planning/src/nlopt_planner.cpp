@@ -3,8 +3,9 @@
 // Constraints (each <= 0 when satisfied):
 //  - clearance: margin - FCL's signed distance of the footprint at c. Where the raster puts c more
 //    than three cells from every inadmissible configuration, its clearance (conservatively reduced
-//    by two cells) stands in for the FCL query: those points are clear by a cell or more either way,
-//    and FCL then decides every point that could be near the boundary;
+//    by two cells) stands in for the FCL query, and where it puts c more than three cells deep in the
+//    inadmissible region, that depth (less two cells) does: such points are clear, or blocked, by a
+//    cell or more either way, and FCL decides every point that could be near the boundary;
 //  - reach: the distance to the base within [reach.min, reach.max] (two constraints);
 //  - connection: c must lie in a cell connected to the start's (through admissible cells), so that
 //    a path exists; a goal beyond a wall is no goal.
@@ -50,6 +51,8 @@ PlanResult NloptPlanner::plan(const PotentialField& field, const SceneCollision&
         const Configuration c = config(x);
         const double raster = field.clearanceAt(c);
         if (raster > 3.0 * cell) return margin - (raster + s.clearance - 2.0 * cell);
+        const double depth = field.depthAt(c);
+        if (depth > 3.0 * cell) return depth - 2.0 * cell;  // deep in what the raster rules out
         return margin - collision.signedDistance(c);
       },
       [&](const std::vector<double>& x) { return std::hypot(x[0] - reach.base.x(), x[1] - reach.base.y()) - reach.max; },

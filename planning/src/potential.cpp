@@ -165,9 +165,10 @@ PotentialField::PotentialField(const PlanningProblem& problem, const PlannerSett
 
   potential_.assign(size(), static_cast<float>(settings.d_max));
   clearance_.assign(size(), 0.0f);
+  depth_.assign(size(), 0.0f);
   admissible_.assign(size(), 0);
   const int R = static_cast<int>(std::ceil(object_.radius / cell)) + 2;
-  cv::Mat inadmissible, free_cells, distance;
+  cv::Mat inadmissible, free_cells, distance, depth;
   for (int k = 0; k < ntheta_; ++k) {
     const double theta = k * theta_step_;
     // The footprint turned by theta, as a structuring element anchored at its centre.
@@ -186,13 +187,18 @@ PotentialField::PotentialField(const PlanningProblem& problem, const PlannerSett
         free_cells.at<std::uint8_t>(j, i) =
             !inadmissible.at<std::uint8_t>(j, i) && reachable[static_cast<size_t>(j) * static_cast<size_t>(nx_) + static_cast<size_t>(i)];
     cv::distanceTransform(free_cells, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    const cv::Mat blocked_cells = 1 - free_cells;
+    cv::distanceTransform(blocked_cells, depth, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
     const double rotation = attractiveRotation(settings, theta);
     for (int j = 0; j < ny_; ++j)
       for (int i = 0; i < nx_; ++i) {
         const size_t n = index(i, j, k);
         const size_t ij = static_cast<size_t>(j) * static_cast<size_t>(nx_) + static_cast<size_t>(i);
         const double repulsive = [&] {
-          if (!free_cells.at<std::uint8_t>(j, i)) return settings.d_max;  // Eq. 4.3, not possible
+          if (!free_cells.at<std::uint8_t>(j, i)) {
+            depth_[n] = static_cast<float>(cell * static_cast<double>(depth.at<float>(j, i)));
+            return settings.d_max;  // Eq. 4.3, not possible
+          }
           const double d = cell * static_cast<double>(distance.at<float>(j, i));
           clearance_[n] = static_cast<float>(d);
           admissible_[n] = 1;
@@ -252,6 +258,18 @@ double PotentialField::repulsive(const Configuration& c) const {
       sum += w * value;
     }
   return sum;
+}
+
+double PotentialField::depthAt(const Configuration& c) const {
+  int i = 0, j = 0, k = 0;
+  cellOf(c, i, j, k);
+  const double u = (c.x - origin_.x()) / settings_.cell - 0.5, v = (c.y - origin_.y()) / settings_.cell - 0.5;
+  const int i0 = static_cast<int>(std::floor(u)), j0 = static_cast<int>(std::floor(v));
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int dj = 0; dj <= 1; ++dj)
+    for (int di = 0; di <= 1; ++di)
+      if (contains(i0 + di, j0 + dj)) smallest = std::min<double>(smallest, depth_[index(i0 + di, j0 + dj, k)]);
+  return std::isfinite(smallest) ? smallest : 1.0;  // off the grid: well outside the table
 }
 
 double PotentialField::clearanceAt(const Configuration& c) const {

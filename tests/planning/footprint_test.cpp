@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -98,6 +99,28 @@ TEST(Footprint, SparsePointsStillGetAHullByDoublingAlpha) {
   ASSERT_EQ(f.status, FootprintStatus::kOk);
   EXPECT_NEAR(f.area, 0.008, 1e-9);  // the convex hull: no triangle is small enough for alpha = 1.5 cm
   EXPECT_GT(f.alpha, FootprintSettings{}.alpha);
+}
+
+TEST(Footprint, SimplifyKeepsCornersWithinTheTolerance) {
+  std::vector<Vec2> dense;  // a 10 x 6 cm rectangle with a vertex every 5 mm, 0.3 mm of wobble
+  for (int i = 0; i < 20; ++i) dense.emplace_back(0.005 * i, 0.0003 * (i % 2));
+  for (int i = 0; i < 12; ++i) dense.emplace_back(0.1, 0.005 * i);
+  for (int i = 0; i < 20; ++i) dense.emplace_back(0.1 - 0.005 * i, 0.06);
+  for (int i = 0; i < 12; ++i) dense.emplace_back(0.0, 0.06 - 0.005 * i);
+  const std::vector<Vec2> simple = simplifyPolygon(dense, 0.001);
+  EXPECT_EQ(simple.size(), 4u);
+  EXPECT_GT(signedArea(simple), 0.0);
+  EXPECT_NEAR(signedArea(simple), 0.006, 1e-4);
+  for (const Vec2& p : dense) {  // every vertex dropped lies within the tolerance of the outline
+    double nearest = 1.0;
+    for (size_t i = 0; i < simple.size(); ++i) {
+      const Vec2 a = simple[i], b = simple[(i + 1) % simple.size()];
+      const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      nearest = std::min(nearest, (a + t * (b - a) - p).norm());
+    }
+    EXPECT_LE(nearest, 0.001);
+  }
+  EXPECT_GT(simplifyPolygon(dense, 0.0001).size(), 10u);  // below the wobble it stays
 }
 
 TEST(PlaneFrame, ProjectsPointsOntoAnInclinedPlane) {

@@ -2,6 +2,8 @@
 // Canonical planning problems shared by the planners' tests (plane frame = the default scene's
 // world xy): the default 1.2 x 0.8 m table and robot reach, and a 10 x 6 cm box's footprint.
 
+#include <tactex/models/footprint.hpp>
+#include <tactex/models/scene.hpp>
 #include <tactex/planning/problem.hpp>
 
 #include <cmath>
@@ -72,6 +74,32 @@ inline PlanningProblem cannotMove() {
   for (const auto& w : {wall(c + Vec2(-0.072, -0.052), c + Vec2(0.072, -0.052)), wall(c + Vec2(-0.072, 0.052), c + Vec2(0.072, 0.052)),
                         wall(c + Vec2(-0.072, -0.052), c + Vec2(-0.072, 0.052)), wall(c + Vec2(0.072, -0.052), c + Vec2(0.072, 0.052))})
     p.obstacle_points.insert(p.obstacle_points.end(), w.begin(), w.end());
+  return p;
+}
+
+/// Points filling a convex polygon at 2.5 mm.
+inline std::vector<Vec2> fillPolygon(const std::vector<Vec2>& polygon) {
+  Vec2 lo = polygon.front(), hi = lo;
+  for (const Vec2& p : polygon) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  std::vector<Vec2> points;
+  for (double x = lo.x(); x <= hi.x(); x += 0.0025)
+    for (double y = lo.y(); y <= hi.y(); y += 0.0025)
+      if (pointInPolygon(polygon, {x, y})) points.emplace_back(x, y);
+  return points;
+}
+
+/// Object `target` of a simulator scene with the others as known footprints (an oracle problem:
+/// footprints from the true meshes; the plane frame is the world's xy).
+inline PlanningProblem sceneProblem(const Scene& scene, size_t target) {
+  PlanningProblem p;
+  p.object = computeFootprint(fillPolygon(footprint(scene.objects.at(target).mesh, scene.objects[target].T_world_object)));
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    if (i != target) p.obstacle_polygons.push_back(footprint(scene.objects[i].mesh, scene.objects[i].T_world_object));
+  p.table = rectanglePolygon({0.0, 0.0}, scene.table.size.x(), scene.table.size.y());
+  p.reach = {scene.robot.base, scene.robot.reach_min, scene.robot.reach_max};
   return p;
 }
 

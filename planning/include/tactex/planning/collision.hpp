@@ -2,9 +2,10 @@
 // Exact collision checks for push planning with FCL (signed distances by libccd's GJK / EPA): what the
 // potential field's raster approximates. Footprints are extruded to prisms of one common height, so
 // 3D distances between them are the 2D distances on the plane.
-//  - the object: its concave hull cut into convex pieces (convexPieces), one prism each;
+//  - the object: its concave hull, simplified by 1 mm (simplifyPolygon), cut into convex pieces
+//    (convexPieces), one prism each;
 //  - obstacles: the obstacle points (thinned on a 5 mm grid) as points, the other footprints as the
-//    prisms of their convex hulls (conservative), the outside of the table (its convex hull) as one
+//    prisms of their convex hulls (conservative; simplified by 1 mm), the outside of the table (its convex hull) as one
 //    large box beyond each edge.
 // The robot's reach is checked analytically, as in the field.
 

@@ -62,6 +62,11 @@ double signedArea(const std::vector<Vec2>& polygon);
 /// True when p lies inside the simple polygon (even-odd rule; points on the border count either way).
 bool pointInPolygon(const std::vector<Vec2>& polygon, const Vec2& p);
 
+/// A closed polygon with the vertices that lie within `tolerance` (m) of the simplified outline
+/// removed (Douglas-Peucker, starting from the two vertices farthest apart); order and orientation
+/// kept. The outline moves by at most `tolerance`.
+std::vector<Vec2> simplifyPolygon(const std::vector<Vec2>& polygon, double tolerance);
+
 /// The polygon turned by `theta` (rad) about `centre`, then moved by `offset`.
 std::vector<Vec2> transformPolygon(const std::vector<Vec2>& polygon, const Vec2& centre, double theta,
                                    const Vec2& offset = Vec2::Zero());

@@ -70,6 +70,9 @@ class PotentialField {
   /// The raster's clearance d (Eq. 4.3) near c: the smallest of the four cells around (x, y) in the
   /// nearest slice (0 off the grid or next to an inadmissible cell).
   double clearanceAt(const Configuration& c) const;
+  /// How deep c lies in the inadmissible region by the raster: the smallest distance (m) of the four
+  /// cells around to an admissible cell (0 when one of them is admissible; large off the grid).
+  double depthAt(const Configuration& c) const;
 
   bool hasAdmissible() const { return admissible_count_ > 0; }
   size_t admissibleCount() const { return admissible_count_; }
@@ -88,7 +91,7 @@ class PotentialField {
   Vec2 origin_ = Vec2::Zero();
   int nx_ = 0, ny_ = 0, ntheta_ = 0;
   double theta_step_ = 0.0;
-  std::vector<float> potential_, clearance_;
+  std::vector<float> potential_, clearance_, depth_;
   std::vector<std::uint8_t> admissible_;
   size_t admissible_count_ = 0, argmin_ = 0;
   double minimum_ = 0.0, maximum_ = 0.0, seconds_ = 0.0;
