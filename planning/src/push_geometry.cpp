@@ -1,0 +1,191 @@
+// Push geometry (thesis Sec. 4.3; see push_geometry.hpp).
+
+#include <tactex/planning/push_geometry.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+namespace tactex::planning {
+
+std::string PushGeometrySettings::validate() const {
+  if (!(finger_radius >= 0.0 && finger_gap > 0.0)) return "finger_radius must be >= 0 and finger_gap > 0";
+  if (!(max_slide >= 0.0 && touch_tolerance >= 0.0 && end_margin >= 0.0 && hull_simplify >= 0.0))
+    return "max_slide, touch_tolerance, end_margin and hull_simplify must be >= 0";
+  if (!(min_translation >= 0.0 && min_rotation_deg >= 0.0)) return "min_translation and min_rotation_deg must be >= 0";
+  if (!(height > 0.0)) return "height must be positive";
+  return "";
+}
+
+namespace {
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Parameters t along the line p + t d where it crosses the polygon's border.
+std::vector<double> crossings(const std::vector<Vec2>& polygon, const Vec2& p, const Vec2& d) {
+  std::vector<double> out;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Vec2 a = polygon[i], b = polygon[(i + 1) % polygon.size()];
+    const Vec2 e = b - a;
+    const double den = cross(d, e);
+    if (std::abs(den) < 1e-15) continue;
+    const double t = cross(a - p, e) / den;   // along d
+    const double s = cross(a - p, d) / den;   // along the edge
+    if (s >= 0.0 && s < 1.0) out.push_back(t);
+  }
+  return out;
+}
+
+/// Where a point finger moving along d on the line through q first meets the polygon (the smallest
+/// crossing parameter), or nothing when the line misses it.
+std::optional<double> firstTouch(const std::vector<Vec2>& polygon, const Vec2& q, const Vec2& d) {
+  const std::vector<double> t = crossings(polygon, q, d);
+  if (t.empty()) return std::nullopt;
+  return *std::min_element(t.begin(), t.end());
+}
+
+void check(const Footprint& footprint, const PushGeometrySettings& settings) {
+  if (const std::string p = settings.validate(); !p.empty()) throw std::invalid_argument("PushGeometrySettings: " + p);
+  if (footprint.status != FootprintStatus::kOk) throw std::invalid_argument("push geometry: the footprint is not ok");
+}
+
+}  // namespace
+
+TranslationalPush translationalPush(const Footprint& footprint, const Vec2& displacement,
+                                    const PushGeometrySettings& settings) {
+  check(footprint, settings);
+  TranslationalPush out;
+  const double distance = displacement.norm();
+  if (!(distance >= settings.min_translation)) {
+    out.why = "the planned translation is shorter than min_translation";
+    return out;
+  }
+  const Vec2 d = displacement / distance;
+  const Vec2 across(-d.y(), d.x());
+  const std::vector<Vec2> hull = simplifyPolygon(footprint.hull, settings.hull_simplify);
+  const Vec2& c = footprint.centre;
+  // Step 3: the ray from the centre against the push; the farthest crossing (concave shapes may
+  // cross it several times, the inner ones are hard to reach).
+  double farthest = -1.0;
+  for (const double t : crossings(hull, c, -d)) farthest = std::max(farthest, t);
+  if (!(farthest > 0.0)) {
+    out.why = "the ray from the centre against the push does not leave the hull";
+    return out;
+  }
+  out.ray_point = c - farthest * d;
+  // Step 4: slide across the push (bounded) to where both fingers touch at once; the nearest such
+  // offset wins, none keeps the ray point. Offsets are tried every millimetre, outwards from 0.
+  const double w = 0.5 * settings.finger_gap + settings.finger_radius;
+  const auto fingers = [&](double u, std::optional<double>& left, std::optional<double>& right) {
+    const Vec2 mid = c + u * across;
+    left = firstTouch(hull, mid + w * across, d);
+    right = firstTouch(hull, mid - w * across, d);
+  };
+  double chosen = 0.0;
+  bool both = false;
+  const int steps = static_cast<int>(std::floor(settings.max_slide / 0.001 + 1e-9));
+  for (int k = 0; k <= steps && !both; ++k)
+    for (const double sign : {1.0, -1.0}) {
+      if (k == 0 && sign < 0.0) continue;
+      const double u = sign * 0.001 * k;
+      std::optional<double> left, right;
+      fingers(u, left, right);
+      if (left && right && std::abs(*left - *right) <= settings.touch_tolerance) {
+        chosen = u;
+        both = true;
+        break;
+      }
+    }
+  std::optional<double> left, right;
+  fingers(chosen, left, right);
+  const Vec2 mid = c + chosen * across;
+  // The gripper's midpoint meets the object where its first finger does (crossings behind the
+  // centre are negative: the fingers come from behind), or, if neither finger line meets the hull,
+  // where the ray did.
+  const double inf = std::numeric_limits<double>::infinity();
+  const double first = (left || right) ? std::min(left.value_or(inf), right.value_or(inf)) : -farthest;
+  out.finger_contacts = {mid + w * across + left.value_or(first) * d, mid - w * across + right.value_or(first) * d};
+  out.slide = chosen;
+  out.both_fingers = both;
+  out.action.type = PushAction::Type::kTranslate;
+  out.action.contact = mid + first * d;
+  out.action.direction = d;
+  out.action.distance = distance;
+  out.action.height = settings.height;
+  out.ok = true;
+  return out;
+}
+
+RotationalPush rotationalPush(const Footprint& footprint, double angle, const PushGeometrySettings& settings) {
+  check(footprint, settings);
+  RotationalPush out;
+  if (footprint.near_circular) {
+    out.why = "the footprint is near-circular: a push cannot turn it (thesis Sec. 5.2.3)";
+    return out;
+  }
+  if (!(std::abs(angle) * 180.0 / M_PI >= settings.min_rotation_deg)) {
+    out.why = "the planned turn is smaller than min_rotation_deg";
+    return out;
+  }
+  const std::vector<Vec2> hull = simplifyPolygon(footprint.hull, settings.hull_simplify);
+  const Vec2& c = footprint.centre;
+  const double sign = angle > 0.0 ? 1.0 : -1.0;
+  double best = std::numeric_limits<double>::infinity(), best_radius = 0.0;
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const Vec2 a = hull[i], b = hull[(i + 1) % hull.size()];
+    const double length = (b - a).norm();
+    if (!(length > 2.0 * settings.end_margin)) continue;  // too short to keep off its ends
+    const Vec2 e = (b - a) / length;
+    const Vec2 normal(e.y(), -e.x());  // outward (counter-clockwise hull)
+    for (double s = settings.end_margin; s <= length - settings.end_margin + 1e-12; s += 0.002) {
+      const Vec2 p = a + s * e;
+      const Vec2 radial = p - c;
+      const double r = radial.norm();
+      if (!(r > 1e-3)) continue;
+      // Step 4: the push direction is the arc's tangent, perpendicular to (c - s); the contact is
+      // where the hull's normal is most opposed to it (the largest angle between them).
+      const Vec2 tangent = sign * Vec2(-radial.y(), radial.x()) / r;
+      const double dot = normal.dot(tangent);
+      if (dot < best - 1e-9 || (std::abs(dot - best) <= 1e-9 && r > best_radius)) {
+        best = dot;
+        best_radius = r;
+        out.action.contact = p;
+        out.end_distance = std::min(s, length - s);
+      }
+    }
+  }
+  if (!std::isfinite(best)) {
+    out.why = "no hull segment is longer than twice end_margin";
+    return out;
+  }
+  if (!(best < 0.0)) {
+    out.why = "no contact faces against the turn";
+    return out;
+  }
+  out.normal_dot = best;
+  out.action.type = PushAction::Type::kRotate;
+  out.action.center = c;
+  out.action.angle = angle;
+  out.action.height = settings.height;
+  out.ok = true;
+  return out;
+}
+
+double gripperClearance(const PushAction& action, const PushGeometrySettings& settings, const SceneCollision& collision) {
+  const double w = 0.5 * settings.finger_gap + settings.finger_radius;
+  const double half = std::max(settings.finger_radius, 1e-3);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const GripperWaypoint& g : gripperWaypoints(action, settings.finger_radius, 0.005)) {
+    const Vec2 across(-std::sin(g.yaw), std::cos(g.yaw));
+    for (const double side : {1.0, -1.0}) {
+      const Vec2 f = Vec2(g.x, g.y) + side * w * across;
+      const std::vector<Vec2> square = {f + Vec2(-half, -half), f + Vec2(half, -half), f + Vec2(half, half), f + Vec2(-half, half)};
+      smallest = std::min(smallest, collision.polygonDistance(square));
+    }
+  }
+  return smallest;
+}
+
+}  // namespace tactex::planning

@@ -1,0 +1,97 @@
+// Push geometry (thesis Sec. 4.3) on rectangles and an L, against their known faces and corners.
+
+#include "problems.hpp"
+
+#include <tactex/planning/push_geometry.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace tactex::planning {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+TEST(TranslationalPush, ARectangleIsPushedAtTheMiddleOfTheOppositeEdgeWithBothFingers) {
+  const double theta = 25.0 * kDeg;
+  const Vec2 centre(0.1, -0.05);
+  const Footprint f = computeFootprint(test::rectanglePoints(centre, 0.10, 0.06, theta));
+  ASSERT_EQ(f.status, FootprintStatus::kOk);
+  const Vec2 along(std::cos(theta), std::sin(theta)), across(-std::sin(theta), std::cos(theta));
+  for (const Vec2& d : {along, Vec2(-along), across, Vec2(-across)}) {
+    const TranslationalPush p = translationalPush(f, 0.04 * d);
+    ASSERT_TRUE(p.ok) << p.why;
+    // The opposite edge's middle: half the extent along -d from the centre (the footprint lies up to
+    // 2 mm inside the true outline).
+    const double half = std::abs(d.dot(along)) > 0.5 ? 0.05 : 0.03;
+    EXPECT_NEAR((p.action.contact - (centre - half * d)).norm(), 0.0, 0.003) << d.transpose();
+    // The fingers (point fingers 2 (2.5 + 0.8) = 6.6 cm apart) both touch the 10 cm faces; the 6 cm
+    // ends are narrower than their span, and the push point stays at the ray's.
+    EXPECT_EQ(p.both_fingers, half == 0.03);
+    EXPECT_NEAR(p.slide, 0.0, 1e-12);
+    EXPECT_NEAR((p.action.direction - d).norm(), 0.0, 1e-12);  // fingers orthogonal to the push
+    EXPECT_NEAR(p.action.distance, 0.04, 1e-12);
+    if (p.both_fingers) {
+      EXPECT_NEAR((p.finger_contacts[0] - p.finger_contacts[1]).dot(d), 0.0, 0.003);
+    }
+  }
+  EXPECT_FALSE(translationalPush(f, {0.001, 0.0}).ok);  // below min_translation
+}
+
+TEST(TranslationalPush, TheContactSlidesToWhereBothFingersTouch) {
+  // An L (16 x 16 cm, a 10 x 10 cm corner cut away) pushed along +y: the ray from the centre meets
+  // the bottom edge, whose left part (x < 6 cm) is where the L's leg stands; within the slide
+  // bound both fingers (5 cm apart plus 8 mm radii) find the flat bottom.
+  const std::vector<Vec2> points = test::fillPolygon({{0, 0}, {0.16, 0}, {0.16, 0.06}, {0.06, 0.06}, {0.06, 0.16}, {0, 0.16}});
+  const Footprint f = computeFootprint(points);
+  ASSERT_EQ(f.status, FootprintStatus::kOk);
+  const TranslationalPush p = translationalPush(f, {0.0, 0.05});
+  ASSERT_TRUE(p.ok) << p.why;
+  EXPECT_TRUE(p.both_fingers);
+  EXPECT_NEAR(p.action.contact.y(), 0.0, 0.003);  // on the bottom edge
+  EXPECT_LE(std::abs(p.slide), PushGeometrySettings{}.max_slide + 1e-12);
+}
+
+TEST(RotationalPush, ContactsAvoidCornersAndFaceAgainstTheTurn) {
+  const Footprint f = computeFootprint(test::rectanglePoints({0.0, 0.0}, 0.12, 0.06));
+  ASSERT_EQ(f.status, FootprintStatus::kOk);
+  const PushGeometrySettings s;
+  for (const double angle : {30.0 * kDeg, -30.0 * kDeg}) {
+    const RotationalPush p = rotationalPush(f, angle, s);
+    ASSERT_TRUE(p.ok) << p.why;
+    EXPECT_GE(p.end_distance, s.end_margin - 1e-9);
+    EXPECT_LT(p.normal_dot, -0.5);  // pushing mostly into the face
+    // On a long edge (|y| = 3 cm), near one end but not at the corner (|x| <= 6 cm - margin).
+    EXPECT_NEAR(std::abs(p.action.contact.y()), 0.03, 0.003);
+    EXPECT_LE(std::abs(p.action.contact.x()), 0.06 - s.end_margin + 0.003);
+    // The tangent of a counter-clockwise turn at the contact points into the object (n . t < 0).
+    const Vec2 r = p.action.contact - f.centre;
+    const Vec2 tangent = (angle > 0 ? 1.0 : -1.0) * Vec2(-r.y(), r.x()).normalized();
+    EXPECT_LT(tangent.dot(p.action.contact.y() > 0 ? Vec2(0, 1) : Vec2(0, -1)), 0.0);
+    EXPECT_NEAR((p.action.center - f.centre).norm(), 0.0, 1e-12);
+    EXPECT_EQ(p.action.angle, angle);
+  }
+  // Near-circular footprints and tiny turns are no rotational push.
+  std::vector<Vec2> round;
+  for (double x = -0.04; x <= 0.04; x += 0.0025)
+    for (double y = -0.04; y <= 0.04; y += 0.0025)
+      if (std::hypot(x, y) <= 0.04) round.emplace_back(x, y);
+  const Footprint can = computeFootprint(round);
+  ASSERT_TRUE(can.near_circular);
+  EXPECT_FALSE(rotationalPush(can, 30.0 * kDeg).ok);
+  EXPECT_FALSE(rotationalPush(f, 1.0 * kDeg).ok);
+}
+
+TEST(PushGeometry, TheGripperPathIsCheckedAgainstObstacles) {
+  PlanningProblem p = test::emptyTable({0.0, 0.05});
+  const TranslationalPush push = translationalPush(p.object, {0.05, 0.0});
+  ASSERT_TRUE(push.ok);
+  EXPECT_GT(gripperClearance(push.action, {}, SceneCollision(p)), 0.1);
+  // A post just behind the push point: the fingers come down on it.
+  p.obstacle_points = {push.action.contact - Vec2(0.015, 0.0) + Vec2(0.0, 0.033)};
+  EXPECT_LT(gripperClearance(push.action, {}, SceneCollision(p)), 0.0);
+}
+
+}  // namespace
+}  // namespace tactex::planning
