@@ -3,6 +3,7 @@
 #include "capture_job.hpp"
 #include "import_job.hpp"
 #include "inspect_job.hpp"
+#include "push_test_job.hpp"
 #include "perception_eval.hpp"
 #include "track_job.hpp"
 #include "tracking_eval.hpp"
@@ -154,6 +155,21 @@ int main(int argc, char** argv) {
   addTrackerOptions(track_eval_cmd, track_eval.tracker);
   track_eval_cmd->add_option("--work", track_eval.work, "Keep every run's capture in this folder (default: a temporary one, removed)");
 
+  tactex::PushTestOptions push_test;
+  std::string push_test_scene;
+  auto* push_test_cmd = app.add_subcommand(
+      "push-test", "Planned pushes executed in the simulator with oracle models (true mesh surfaces): planned vs executed motion");
+  push_test_cmd->add_option("--scene", push_test_scene, "Scene file (YAML; default: the embedded tabletop scene)");
+  push_test_cmd->add_option("--out", push_test.out, "Output folder (push_test.json; replaced when complete)")->required();
+  push_test_cmd->add_option("--pushes", push_test.pushes, "Planned pushes per movable object (each: translate, then rotate)")
+      ->capture_default_str();
+  push_test_cmd->add_option("--seed", push_test.seed, "Seed of the oracle models' surface samples")->capture_default_str();
+  push_test_cmd->add_option("--planner", push_test.planner.kind, "astar or nlopt (planner.kind)")->capture_default_str();
+  push_test_cmd->add_option("--theta-star", push_test.planner.theta_star_deg, "Preferred rotation (deg, planner.theta_star_deg)")
+      ->capture_default_str();
+  push_test_cmd->add_option("--xi1", push_test.planner.xi1, "Preferred distance factor along o_1 (planner.xi1)")->capture_default_str();
+  push_test_cmd->add_option("--xi2", push_test.planner.xi2, "Preferred distance factor along o_2 (planner.xi2)")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -200,6 +216,19 @@ int main(int argc, char** argv) {
         std::cout << "\n";
       }
       std::cout << "  wrote " << track.out << "/ (track.json, models/, pictures) in " << s.seconds_total << " s\n";
+    } else if (*push_test_cmd) {
+      const tactex::Scene scene = push_test_scene.empty()
+                                      ? tactex::parseScene(tactex::embeddedDefaultScene(), "tabletop.yaml (embedded)", ".")
+                                      : tactex::loadScene(push_test_scene);
+      const tactex::PushTestSummary s = tactex::runPushTest(scene, push_test);
+      std::cout << "push-test (" << push_test.planner.kind << ", oracle models): " << s.executed << " pushes executed of "
+                << s.planned << " plans; translate: median error " << s.translate_median_error_m
+                << " m, unwanted rotation " << s.translate_median_unwanted_rot_deg << " deg; rotate: median error "
+                << s.rotate_median_error_deg << " deg, unwanted translation " << s.rotate_median_unwanted_trans_m
+                << " m; collisions with static objects " << s.collisions << ", left out of reach " << s.out_of_reach
+                << (s.simulation_failed ? "; the simulation diverged and the run stopped early" : "")
+                << "\n  planning " << s.seconds_planning << " s, physics " << s.seconds_physics << " s; wrote "
+                << push_test.out << "/push_test.json\n";
     } else if (*inspect_cmd) {
       const tactex::InspectSummary s = tactex::inspectCapture(inspect);
       std::cout << "plane: " << s.plane_status << ", " << s.candidates << " candidate(s), initial push: " << s.push_status;

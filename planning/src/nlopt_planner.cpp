@@ -10,9 +10,9 @@
 //  - connection: c must lie in a cell connected to the start's (through admissible cells), so that
 //    a path exists; a goal beyond a wall is no goal.
 // Local starts: the current pose, and the current pose moved by each of the four preferred shifts
-// (+-d_2* along o_1, +-d_1* along o_2, Eq. 4.8) turned by theta* (Eq. 4.10): the attraction is nearly
-// flat at the current pose itself (the Gaussians are centred away from it), so COBYLA from there
-// alone seldom finds the basin.
+// (+-d_2* along o_1 or +-d_1* along o_2, Eq. 4.8) turned by theta* (Eq. 4.10): the attraction is
+// nearly flat at the current pose itself (its bumps are centred away from it), so COBYLA from there
+// alone seldom finds them.
 
 #include <tactex/planning/nlopt_planner.hpp>
 
@@ -68,11 +68,11 @@ PlanResult NloptPlanner::plan(const PotentialField& field, const SceneCollision&
   std::vector<std::vector<double>> starts = {{r.start.x, r.start.y, r.start.theta}};
   const Footprint& f = field.footprint();
   const double theta_star = wrapAngle(s.theta_star_deg * M_PI / 180.0);
-  for (const double a : {-1.0, 1.0})
-    for (const double b : {-1.0, 1.0}) {
-      const Vec2 p = f.centre + a * s.xi2 * f.l2 * f.o1 + b * s.xi1 * f.l1 * f.o2;
-      starts.push_back({std::clamp(p.x(), lower[0], upper[0]), std::clamp(p.y(), lower[1], upper[1]), theta_star});
-    }
+  for (const Vec2& shift : {Vec2(s.xi2 * f.l2 * f.o1), Vec2(-s.xi2 * f.l2 * f.o1), Vec2(s.xi1 * f.l1 * f.o2),
+                            Vec2(-s.xi1 * f.l1 * f.o2)}) {
+    const Vec2 p = f.centre + shift;
+    starts.push_back({std::clamp(p.x(), lower[0], upper[0]), std::clamp(p.y(), lower[1], upper[1]), theta_star});
+  }
   solvers::ConstrainedMinimizeSettings ms;
   ms.global_evaluations = s.nlopt_global_evaluations;
   ms.local_evaluations = s.nlopt_local_evaluations;

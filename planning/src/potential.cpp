@@ -10,12 +10,15 @@
 //
 // Attractive (Eq. 4.8-4.10): d((x, y), o_i) is the orthogonal distance of the position from the line
 // through the current centre along o_i, preferred at d_i* = xi_i l_i (a normalised Gaussian of spread
-// sigma_d). The two axis terms are summed, not minimised: each alone is attractive along two infinite
-// stripes (any shift along the line counts the same), so with a minimum the repulsive term alone
-// would pick how far to slide along a stripe, towards the middle of the free area however far that
-// is; the sum is lowest where the stripes cross, at the bounded shifts (+-d_2*, +-d_1*) in the
-// (o_1, o_2) frame, and a single stripe still attracts where its crossings are blocked. The rotation
-// term is Eq. 4.10 with theta wrapped to (-pi, pi].
+// sigma_d). The two axis terms combine by a minimum of the (negative) potentials, each taken with a
+// Gaussian of the same spread on the shift along its line: the thesis picks d_1* or d_2* "depending
+// on the angle between push direction and the axes", i.e. one axis per push, and a push along an
+// axis keeps a face square to the fingers (Sec. 4.3.2, Fig. 4.4). Summed, the terms are lowest where
+// the two stripes cross: diagonal pushes onto slanted faces, which only one finger touches and which
+// turned the default scene's book by 27 deg in push-test. Without the factor along the line any
+// slide along a stripe would attract equally and the clearance term alone would decide how far.
+// The minima are the four pure axis shifts (0, +-d_1*) and (+-d_2*, 0) in the (o_1, o_2) frame. The
+// rotation term is Eq. 4.10 with theta wrapped to (-pi, pi].
 
 #include <tactex/planning/potential.hpp>
 
@@ -40,13 +43,16 @@ double gaussian(double x, double mean, double sigma) {
 
 bool finite(const Vec2& v) { return v.allFinite(); }
 
-/// w_d U_+^dist at (x, y): Eq. 4.9 for both axes, summed (see the top of the file). The distance
-/// from the line along o_1 is the shift along o_2, preferred at d_1* = xi1 l_1 (Eq. 4.8), and the
-/// other way round.
+/// w_d U_+^dist at (x, y): Eq. 4.9 per axis, the better of the two (see the top of the file). The
+/// distance from the line along o_1 is the shift along o_2, preferred at d_1* = xi1 l_1 (Eq. 4.8),
+/// with the shift along o_1 preferred at 0; and the other way round.
 double attractiveDistance(const Footprint& f, const PlannerSettings& s, double x, double y) {
   const Vec2 shift = Vec2(x, y) - f.centre;
-  const double d1 = std::abs(shift.dot(f.o2)), d2 = std::abs(shift.dot(f.o1));
-  return s.w_d * (-gaussian(d1, s.xi1 * f.l1, s.sigma_d) - gaussian(d2, s.xi2 * f.l2, s.sigma_d));
+  const double a1 = shift.dot(f.o1), a2 = shift.dot(f.o2);
+  const auto along = [&](double slide) { return std::exp(-0.5 * (slide / s.sigma_d) * (slide / s.sigma_d)); };
+  const double g1 = gaussian(std::abs(a2), s.xi1 * f.l1, s.sigma_d) * along(a1);
+  const double g2 = gaussian(std::abs(a1), s.xi2 * f.l2, s.sigma_d) * along(a2);
+  return s.w_d * -std::max(g1, g2);
 }
 
 /// w_theta U_+^rot (Eq. 4.10).

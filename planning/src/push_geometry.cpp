@@ -132,14 +132,16 @@ RotationalPush rotationalPush(const Footprint& footprint, double angle, const Pu
   const std::vector<Vec2> hull = simplifyPolygon(footprint.hull, settings.hull_simplify);
   const Vec2& c = footprint.centre;
   const double sign = angle > 0.0 ? 1.0 : -1.0;
+  const double margin = std::max(settings.end_margin, 0.5 * settings.finger_gap + 2.0 * settings.finger_radius);
   double best = std::numeric_limits<double>::infinity(), best_radius = 0.0;
+  Vec2 best_normal = Vec2::Zero();
   for (size_t i = 0; i < hull.size(); ++i) {
     const Vec2 a = hull[i], b = hull[(i + 1) % hull.size()];
     const double length = (b - a).norm();
-    if (!(length > 2.0 * settings.end_margin)) continue;  // too short to keep off its ends
+    if (!(length > 2.0 * margin)) continue;  // too short to keep off its ends
     const Vec2 e = (b - a) / length;
     const Vec2 normal(e.y(), -e.x());  // outward (counter-clockwise hull)
-    for (double s = settings.end_margin; s <= length - settings.end_margin + 1e-12; s += 0.002) {
+    for (double s = margin; s <= length - margin + 1e-12; s += 0.002) {
       const Vec2 p = a + s * e;
       const Vec2 radial = p - c;
       const double r = radial.norm();
@@ -153,11 +155,12 @@ RotationalPush rotationalPush(const Footprint& footprint, double angle, const Pu
         best_radius = r;
         out.action.contact = p;
         out.end_distance = std::min(s, length - s);
+        best_normal = normal;
       }
     }
   }
   if (!std::isfinite(best)) {
-    out.why = "no hull segment is longer than twice end_margin";
+    out.why = "no hull segment is long enough for both fingers away from its ends";
     return out;
   }
   if (!(best < 0.0)) {
@@ -165,10 +168,19 @@ RotationalPush rotationalPush(const Footprint& footprint, double angle, const Pu
     return out;
   }
   out.normal_dot = best;
-  out.action.type = PushAction::Type::kRotate;
+  out.action.type = PushAction::Type::kWaypoints;
   out.action.center = c;
   out.action.angle = angle;
   out.action.height = settings.height;
+  // The gripper's midpoint a finger radius off the face, facing it; carried about the centre.
+  const Vec2 start = out.action.contact + settings.finger_radius * best_normal;
+  const double yaw0 = std::atan2(-best_normal.y(), -best_normal.x());
+  const int steps = std::max(2, static_cast<int>(std::ceil(std::abs(angle) / (2.0 * M_PI / 180.0))));
+  for (int k = 0; k <= steps; ++k) {
+    const double phi = angle * static_cast<double>(k) / steps;
+    const Vec2 p = c + Eigen::Rotation2Dd(phi) * (start - c);
+    out.action.waypoints.push_back({p.x(), p.y(), std::remainder(yaw0 + phi, 2.0 * M_PI)});
+  }
   out.ok = true;
   return out;
 }

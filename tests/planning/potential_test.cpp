@@ -57,7 +57,7 @@ TEST(PotentialField, RepulsiveIsDMaxWhereInadmissibleAndFallsWithClearance) {
   EXPECT_FALSE(field.admissible(field.index(i, j, k)));
 }
 
-TEST(PotentialField, AttractiveMinimaWhereTheAxisStripesCrossAtThePreferredTurn) {
+TEST(PotentialField, AttractiveMinimaAtThePureAxisShiftsAndThePreferredTurn) {
   PlanningProblem p = test::emptyTable({0.0, 0.05});
   p.reach = {{0.0, -2.0}, 0.0, 10.0};  // reach is no limit
   PlannerSettings s;
@@ -68,11 +68,14 @@ TEST(PotentialField, AttractiveMinimaWhereTheAxisStripesCrossAtThePreferredTurn)
     const size_t nx = static_cast<size_t>(field.nx()), ny = static_cast<size_t>(field.ny());
     return field.configuration(static_cast<int>(n % nx), static_cast<int>((n / nx) % ny), static_cast<int>(n / (nx * ny)));
   }();
-  // Box 10 x 6 cm along x: o_1 = x, l_1 = 0.1, l_2 = 0.06; d_1* = 5 cm across o_1 (shift in y),
-  // d_2* = 3 cm along it (shift in x).
+  // Box 10 x 6 cm along x: o_1 = x, l_1 = 0.1, l_2 = 0.06; d_1* = 5 cm across o_1 (a shift in y
+  // alone) or d_2* = 3 cm along it (a shift in x alone).
   const Footprint& f = field.footprint();
-  EXPECT_NEAR(std::abs((Vec2(goal.x, goal.y) - f.centre).dot(f.o2)), 0.5 * f.l1, 0.011);
-  EXPECT_NEAR(std::abs((Vec2(goal.x, goal.y) - f.centre).dot(f.o1)), 0.5 * f.l2, 0.011);
+  const double a1 = std::abs((Vec2(goal.x, goal.y) - f.centre).dot(f.o1));
+  const double a2 = std::abs((Vec2(goal.x, goal.y) - f.centre).dot(f.o2));
+  const bool across_o1 = std::abs(a2 - 0.5 * f.l1) < 0.011 && a1 < 0.011;
+  const bool along_o1 = std::abs(a1 - 0.5 * f.l2) < 0.011 && a2 < 0.011;
+  EXPECT_TRUE(across_o1 || along_o1) << "shift " << a1 << " along o1, " << a2 << " along o2";
   EXPECT_NEAR(goal.theta, 30.0 * kDeg, 1e-9);
   // The continuous potential agrees with the grid at cell centres.
   EXPECT_NEAR(field.potentialAt(goal), field.potential(field.argmin()), 1e-5);

@@ -64,13 +64,25 @@ TEST(RotationalPush, ContactsAvoidCornersAndFaceAgainstTheTurn) {
     EXPECT_LT(p.normal_dot, -0.5);  // pushing mostly into the face
     // On a long edge (|y| = 3 cm), near one end but not at the corner (|x| <= 6 cm - margin).
     EXPECT_NEAR(std::abs(p.action.contact.y()), 0.03, 0.003);
-    EXPECT_LE(std::abs(p.action.contact.x()), 0.06 - s.end_margin + 0.003);
+    EXPECT_LE(std::abs(p.action.contact.x()), 0.06 - (0.5 * s.finger_gap + 2 * s.finger_radius) + 0.003);
     // The tangent of a counter-clockwise turn at the contact points into the object (n . t < 0).
     const Vec2 r = p.action.contact - f.centre;
     const Vec2 tangent = (angle > 0 ? 1.0 : -1.0) * Vec2(-r.y(), r.x()).normalized();
     EXPECT_LT(tangent.dot(p.action.contact.y() > 0 ? Vec2(0, 1) : Vec2(0, -1)), 0.0);
     EXPECT_NEAR((p.action.center - f.centre).norm(), 0.0, 1e-12);
     EXPECT_EQ(p.action.angle, angle);
+    // Both fingers on the face: the contact keeps half the finger span plus a radius from the corners.
+    EXPECT_GE(p.end_distance, 0.5 * s.finger_gap + 2 * s.finger_radius - 1e-9);
+    // The gripper faces the face (yaw along -n) and turns with the object along the arc.
+    ASSERT_EQ(p.action.type, PushAction::Type::kWaypoints);
+    ASSERT_GE(p.action.waypoints.size(), 3u);
+    const GripperWaypoint& first = p.action.waypoints.front();
+    const GripperWaypoint& last = p.action.waypoints.back();
+    const Vec2 n = p.action.contact.y() > 0 ? Vec2(0, 1) : Vec2(0, -1);
+    EXPECT_NEAR(std::cos(first.yaw) * -n.x() + std::sin(first.yaw) * -n.y(), 1.0, 1e-9);
+    EXPECT_NEAR(std::remainder(last.yaw - first.yaw - angle, 2 * M_PI), 0.0, 1e-9);
+    const double r0 = std::hypot(first.x - f.centre.x(), first.y - f.centre.y());
+    EXPECT_NEAR(std::hypot(last.x - f.centre.x(), last.y - f.centre.y()), r0, 1e-9);
   }
   // Near-circular footprints and tiny turns are no rotational push.
   std::vector<Vec2> round;

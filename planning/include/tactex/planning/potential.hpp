@@ -21,8 +21,8 @@ struct PlannerSettings {
   double theta_star_deg = 30.0; // Eq. 4.10: preferred rotation (Sec. 5.2.6: 30-45 deg)
   double sigma_d = 0.02;        // m: spread of the distance preference (Eq. 4.9)
   double sigma_theta_deg = 10.0;  // deg: spread of the rotation preference (Eq. 4.10)
-  double w_d = 0.005;           // m^2: weight of the normalised distance Gaussians (peak 1 / (sigma_d
-                                // sqrt(2 pi)) = 19.9 /m each, so 0.1 m of clearance at one preference)
+  double w_d = 0.005;           // m^2: weight of the normalised distance Gaussian (peak 1 / (sigma_d
+                                // sqrt(2 pi)) = 19.9 /m, so 0.1 m of clearance at the preferred shift)
   double w_theta = 0.05;        // m rad: weight of the rotation Gaussian (peak 2.29 /rad: 0.11 m)
   double d_max = 0.1;           // m: U_- of an inadmissible configuration (Eq. 4.3); clearances
                                 // beyond it count as d_max (larger: goals drift far from obstacles,

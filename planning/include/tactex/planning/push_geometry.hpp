@@ -44,8 +44,11 @@ struct TranslationalPush {
 struct RotationalPush {
   bool ok = false;
   std::string why;
-  PushAction action;                 // rotate: contact, center (the geometric centre), angle
-  double normal_dot = 0.0;           // n . push direction at the contact (-1: pushing straight into it)
+  PushAction action;                 // waypoints: the gripper squarely against the contact's face (both
+                                     // fingers on it, pushing along -n), carried on the arc about the
+                                     // centre and turning with the object; contact, center and angle
+                                     // are filled in too, for the record
+  double normal_dot = 0.0;           // n . arc tangent at the contact (-1: the arc runs straight into the face)
   double end_distance = 0.0;         // m from the contact to its segment's nearer end
 };
 
@@ -54,7 +57,12 @@ TranslationalPush translationalPush(const Footprint& footprint, const Vec2& disp
                                     const PushGeometrySettings& settings = {});
 
 /// Sec. 4.3.3: the push that turns the footprint by `angle` (rad, counter-clockwise positive) about
-/// its geometric centre.
+/// its geometric centre. The thesis' fingers are points moved along the arc; a real gripper's two
+/// fingers sit side by side across its push direction, so pushed along the tangent one of them
+/// would land inside the object wherever the face is not perpendicular to the tangent. Here the
+/// gripper faces the contact's face instead (both fingers on it: the contact keeps
+/// max(end_margin, finger_gap / 2 + 2 finger_radius) from the segment's ends) and follows the arc,
+/// turning with the face.
 RotationalPush rotationalPush(const Footprint& footprint, double angle, const PushGeometrySettings& settings = {});
 
 /// Smallest FCL signed distance (m) of the two fingers (squares of side 2 finger_radius) to the

@@ -1,0 +1,273 @@
+#include "push_test_job.hpp"
+
+#include <tactex/models/error.hpp>
+#include <tactex/models/footprint.hpp>
+#include <tactex/models/image_io.hpp>
+#include <tactex/planning/astar.hpp>
+#include <tactex/planning/nlopt_planner.hpp>
+#include <tactex/sim/physics.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <stdexcept>
+
+namespace tactex {
+
+namespace fs = std::filesystem;
+using planning::Configuration;
+
+std::string PushTestOptions::validate() const {
+  if (out.empty()) return "--out is required";
+  if (pushes < 1) return "--pushes must be at least 1";
+  if (!(sample_spacing > 0.0)) return "sample_spacing must be positive";
+  if (const std::string p = planner.validate(); !p.empty()) return "planner: " + p;
+  return "";
+}
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double yawOf(const Isometry3& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
+
+/// The oracle model: points on the object's true surface (posed) whose faces look at the camera,
+/// projected on the table (world xy: the plane frame of a table at z = 0).
+std::vector<Vec2> oraclePoints(const SceneObject& object, const Isometry3& T_world_object, const Vec3& camera,
+                               double spacing, std::mt19937_64& rng) {
+  std::vector<Vec2> out;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const TriangleMesh& mesh = object.mesh;
+  for (const auto& t : mesh.triangles) {
+    const Vec3 a = T_world_object * mesh.vertices[t[0]].cast<double>();
+    const Vec3 b = T_world_object * mesh.vertices[t[1]].cast<double>();
+    const Vec3 c = T_world_object * mesh.vertices[t[2]].cast<double>();
+    const Vec3 n = (b - a).cross(c - a);
+    const double area = 0.5 * n.norm();
+    if (!(area > 0.0) || n.dot(camera - a) <= 0.0) continue;  // facing away from the camera
+    const double expected = area / (spacing * spacing);
+    int count = static_cast<int>(expected);
+    if (u(rng) < expected - count) ++count;
+    for (int k = 0; k < count; ++k) {
+      double s = u(rng), r = u(rng);
+      if (s + r > 1.0) {
+        s = 1.0 - s;
+        r = 1.0 - r;
+      }
+      out.push_back((a + s * (b - a) + r * (c - a)).head<2>());
+    }
+  }
+  return out;
+}
+
+planning::PlanningProblem problemFor(const Scene& scene, const std::vector<Isometry3>& poses, size_t target,
+                                     std::mt19937_64& rng, double spacing) {
+  planning::PlanningProblem p;
+  p.object = planning::computeFootprint(
+      oraclePoints(scene.objects[target], poses[target], scene.camera.T_world_camera.translation(), spacing, rng));
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    if (i != target) p.obstacle_polygons.push_back(footprint(scene.objects[i].mesh, poses[i]));
+  const Vec2 half = 0.5 * scene.table.size;
+  p.table = {{-half.x(), -half.y()}, {half.x(), -half.y()}, {half.x(), half.y()}, {-half.x(), half.y()}};
+  p.reach = {scene.robot.base, scene.robot.reach_min, scene.robot.reach_max};
+  return p;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) {
+  if (const std::string p = options.validate(); !p.empty()) throw InputError("push-test: " + p);
+  PushTestSummary summary;
+  sim::PhysicsWorld world(scene);
+  std::mt19937_64 rng(options.seed);
+  planning::PushGeometrySettings geometry;
+  geometry.finger_radius = scene.robot.gripper.finger_radius;
+  geometry.finger_gap = scene.robot.gripper.finger_gap;
+  const auto planner = planning::makePlanner(options.planner);
+  const planning::Reach reach{scene.robot.base, scene.robot.reach_min, scene.robot.reach_max};
+
+  for (size_t target = 0; target < scene.objects.size() && !summary.simulation_failed; ++target) {
+    const SceneObject& object = scene.objects[target];
+    if (object.is_static) continue;
+    // Push heights as the scripted pushes use: a third of the object's height, within 1.5-5 cm.
+    double top = 0.0;
+    for (const Eigen::Vector3f& v : object.mesh.vertices) top = std::max(top, static_cast<double>(v.z()));
+    geometry.height = std::clamp(0.35 * top, 0.015, 0.05);
+    for (int round = 0; round < options.pushes && !summary.simulation_failed; ++round) {
+      const auto t0 = std::chrono::steady_clock::now();
+      std::vector<Isometry3> poses = world.objectPoses();
+      const planning::PlanningProblem problem = problemFor(scene, poses, target, rng, options.sample_spacing);
+      PushRecord base;
+      base.object = object.id;
+      base.round = round;
+      if (problem.object.status != planning::FootprintStatus::kOk) {
+        base.type = "plan";
+        base.status = std::string("footprint ") + planning::toString(problem.object.status);
+        summary.pushes.push_back(base);
+        break;
+      }
+      const planning::PotentialField field(problem, options.planner);
+      const planning::SceneCollision collision(problem);
+      const planning::PlanResult plan = planner->plan(field, collision);
+      summary.seconds_planning += seconds(t0);
+      ++summary.planned;
+      if (plan.status != planning::PlanStatus::kOk) {
+        base.type = "plan";
+        base.status = planning::toString(plan.status);
+        summary.pushes.push_back(base);
+        break;
+      }
+      const Vec2 translation(plan.goal.x - plan.start.x, plan.goal.y - plan.start.y);
+      // Both pushes of the plan: translate, then rotate the footprint where it then stands.
+      for (const char* type : {"translate", "rotate"}) {
+        PushRecord r = base;
+        r.type = type;
+        poses = world.objectPoses();
+        const bool translate = std::string(type) == "translate";
+        planning::Footprint now = translate ? problem.object
+                                            : problemFor(scene, poses, target, rng, options.sample_spacing).object;
+        PushAction action;
+        if (translate) {
+          const planning::TranslationalPush p = planning::translationalPush(now, translation, geometry);
+          if (!p.ok) {
+            r.status = "not pushed: " + p.why;
+            summary.pushes.push_back(r);
+            continue;
+          }
+          action = p.action;
+          r.planned_m = translation.norm();
+        } else {
+          if (now.status != planning::FootprintStatus::kOk) {
+            r.status = "not pushed: no footprint";
+            summary.pushes.push_back(r);
+            continue;
+          }
+          const planning::RotationalPush p = planning::rotationalPush(now, plan.goal.theta, geometry);
+          if (!p.ok) {
+            r.status = "not pushed: " + p.why;
+            summary.pushes.push_back(r);
+            continue;
+          }
+          action = p.action;
+          r.planned_deg = plan.goal.theta / kDeg;
+        }
+        action.target = object.id;
+        const planning::PlanningProblem here = translate ? problem : problemFor(scene, poses, target, rng, options.sample_spacing);
+        r.gripper_clearance_m = planning::gripperClearance(action, geometry, planning::SceneCollision(here));
+        if (r.gripper_clearance_m < 0.0) {
+          r.status = "not pushed: the fingers' path meets another object";
+          summary.pushes.push_back(r);
+          continue;
+        }
+        if (const std::string problem_text = checkAction(action, scene); !problem_text.empty()) {
+          r.status = "not pushed: " + problem_text;
+          summary.pushes.push_back(r);
+          continue;
+        }
+        const auto tp = std::chrono::steady_clock::now();
+        sim::PushOutcome outcome;
+        try {
+          outcome = world.execute(action);
+        } catch (const std::runtime_error& e) {
+          // MuJoCo diverged (a known instability of wedged boxes, see the closing notes): the world
+          // is unusable from here, so the run ends with what it has, this push recorded as failed.
+          summary.seconds_physics += seconds(tp);
+          r.status = std::string("simulation failed: ") + e.what();
+          summary.pushes.push_back(r);
+          summary.simulation_failed = true;
+          std::cout << "  " << object.id << " push " << round + 1 << " " << type << ": " << r.status << "\n";
+          break;
+        }
+        summary.seconds_physics += seconds(tp);
+        r.executed = true;
+        ++summary.executed;
+        r.status = toString(outcome.status);
+        if (outcome.status == PushStatus::kTouchedStatic) ++summary.collisions;
+        // The footprint's centre carried by the true motion.
+        const Isometry3 motion = outcome.poses_after[target] * outcome.poses_before[target].inverse();
+        const Vec3 c0(now.centre.x(), now.centre.y(), 0.0);
+        const Vec2 moved = (motion * c0 - c0).head<2>();
+        const double turn = std::remainder(yawOf(outcome.poses_after[target]) - yawOf(outcome.poses_before[target]), 2 * M_PI);
+        r.executed_m = moved.norm();
+        r.executed_deg = turn / kDeg;
+        if (translate) {
+          r.error = (moved - translation).norm();
+          r.unwanted = std::abs(turn) / kDeg;
+        } else {
+          r.error = std::abs(turn - plan.goal.theta) / kDeg;
+          r.unwanted = moved.norm();
+        }
+        const Vec2 centre_after = (motion * c0).head<2>();
+        const double from_base = (centre_after - reach.base).norm();
+        if (from_base < reach.min || from_base > reach.max) ++summary.out_of_reach;
+        std::cout << "  " << object.id << " push " << round + 1 << " " << type << ": " << r.status << ", planned "
+                  << (translate ? r.planned_m : r.planned_deg) << (translate ? " m" : " deg") << ", executed "
+                  << (translate ? r.executed_m : r.executed_deg) << (translate ? " m" : " deg") << "\n";
+        summary.pushes.push_back(r);
+      }
+    }
+  }
+  std::vector<double> te, tu, re, ru;
+  for (const PushRecord& r : summary.pushes) {
+    if (!r.executed || r.status != "ok") continue;
+    if (r.type == "translate") {
+      te.push_back(r.error);
+      tu.push_back(r.unwanted);
+    } else {
+      re.push_back(r.error);
+      ru.push_back(r.unwanted);
+    }
+  }
+  summary.translate_median_error_m = median(te);
+  summary.translate_median_unwanted_rot_deg = median(tu);
+  summary.rotate_median_error_deg = median(re);
+  summary.rotate_median_unwanted_trans_m = median(ru);
+
+  nlohmann::json j;
+  j["model"] = "oracle: the true mesh surface facing the camera, no noise (not perception's model)";
+  j["planner"] = options.planner.kind;
+  j["translate"] = {{"median_error_m", number(summary.translate_median_error_m)},
+                    {"median_unwanted_rot_deg", number(summary.translate_median_unwanted_rot_deg)}};
+  j["rotate"] = {{"median_error_deg", number(summary.rotate_median_error_deg)},
+                 {"median_unwanted_trans_m", number(summary.rotate_median_unwanted_trans_m)}};
+  j["collisions"] = summary.collisions;
+  j["simulation_failed"] = summary.simulation_failed;
+  j["out_of_reach"] = summary.out_of_reach;
+  j["planned"] = summary.planned;
+  j["executed"] = summary.executed;
+  j["seconds"] = {{"planning", summary.seconds_planning}, {"physics", summary.seconds_physics}};
+  for (const PushRecord& r : summary.pushes) {
+    j["pushes"].push_back({{"object", r.object}, {"round", r.round}, {"type", r.type}, {"status", r.status},
+                           {"executed", r.executed},
+                           {"planned", r.type == "rotate" ? number(r.planned_deg) : number(r.planned_m)},
+                           {"executed_motion", r.type == "rotate" ? number(r.executed_deg) : number(r.executed_m)},
+                           {"error", number(r.error)}, {"unwanted", number(r.unwanted)},
+                           {"gripper_clearance_m", number(r.gripper_clearance_m)}});
+  }
+  writeFolderAtomically(options.out, "push_test.json", "push-test output", [&](const std::string& staging) {
+    writeFileAtomically((fs::path(staging) / "push_test.json").string(),
+                        [&](std::ostream& o) { o << j.dump(2) << "\n"; }, false);
+  });
+  return summary;
+}
+
+}  // namespace tactex
