@@ -143,16 +143,6 @@ bool searchPath(const PotentialField& field, size_t start, size_t goal, std::vec
   return false;
 }
 
-namespace {
-
-Configuration nodeConfiguration(const PotentialField& field, size_t node) {
-  const size_t nx = static_cast<size_t>(field.nx()), ny = static_cast<size_t>(field.ny());
-  return field.configuration(static_cast<int>(node % nx), static_cast<int>((node / nx) % ny),
-                             static_cast<int>(node / (nx * ny)));
-}
-
-}  // namespace
-
 PlanResult AStarPlanner::plan(const PotentialField& field, const SceneCollision& collision) const {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
@@ -174,11 +164,11 @@ PlanResult AStarPlanner::plan(const PotentialField& field, const SceneCollision&
   for (size_t n = 0; n < field.size(); ++n)
     if (connected[n] && field.potential(n) < field.potential(goal)) goal = n;
   if (goal == start) return finish(PlanStatus::kNoAdmissibleGoal);  // nowhere better to go
-  r.goal = nodeConfiguration(field, goal);
+  r.goal = field.configurationOf(goal);
   r.goal_potential = field.potential(goal);
   std::vector<size_t> nodes;
   if (!searchPath(field, start, goal, nodes, r.path_cost, r.iterations)) return finish(PlanStatus::kBudgetExhausted);
-  for (const size_t n : nodes) r.path.push_back(nodeConfiguration(field, n));
+  for (const size_t n : nodes) r.path.push_back(field.configurationOf(n));
   r.path.front() = r.start;  // the exact start, not its cell's centre
   checkPlan(collision, r);
   return finish(PlanStatus::kOk);

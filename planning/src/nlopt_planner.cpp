@@ -102,11 +102,7 @@ PlanResult NloptPlanner::plan(const PotentialField& field, const SceneCollision&
     double cost = 0.0;
     if (searchPath(field, start_node, field.index(gi, gj, gk), nodes, cost, expansions)) {
       r.path.clear();
-      for (const size_t n : nodes) {
-        const size_t nx = static_cast<size_t>(field.nx()), ny = static_cast<size_t>(field.ny());
-        r.path.push_back(field.configuration(static_cast<int>(n % nx), static_cast<int>((n / nx) % ny),
-                                             static_cast<int>(n / (nx * ny))));
-      }
+      for (const size_t n : nodes) r.path.push_back(field.configurationOf(n));
       r.path.front() = r.start;
       r.path.push_back(r.goal);
       checkPlan(collision, r);

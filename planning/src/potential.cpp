@@ -266,28 +266,44 @@ double PotentialField::repulsive(const Configuration& c) const {
   return sum;
 }
 
-double PotentialField::depthAt(const Configuration& c) const {
+int PotentialField::around(const Configuration& c, std::array<size_t, 4>& cells, bool& off_grid) const {
   int i = 0, j = 0, k = 0;
   cellOf(c, i, j, k);
   const double u = (c.x - origin_.x()) / settings_.cell - 0.5, v = (c.y - origin_.y()) / settings_.cell - 0.5;
   const int i0 = static_cast<int>(std::floor(u)), j0 = static_cast<int>(std::floor(v));
-  double smallest = std::numeric_limits<double>::infinity();
+  int n = 0;
+  off_grid = false;
   for (int dj = 0; dj <= 1; ++dj)
-    for (int di = 0; di <= 1; ++di)
-      if (contains(i0 + di, j0 + dj)) smallest = std::min<double>(smallest, depth_[index(i0 + di, j0 + dj, k)]);
-  return std::isfinite(smallest) ? smallest : 1.0;  // off the grid: well outside the table
+    for (int di = 0; di <= 1; ++di) {
+      if (contains(i0 + di, j0 + dj)) cells[static_cast<size_t>(n++)] = index(i0 + di, j0 + dj, k);
+      else off_grid = true;
+    }
+  return n;
+}
+
+double PotentialField::depthAt(const Configuration& c) const {
+  std::array<size_t, 4> cells{};
+  bool off_grid = false;
+  const int n = around(c, cells, off_grid);
+  if (n == 0) return 1.0;  // off the grid: well outside the table
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int m = 0; m < n; ++m) smallest = std::min<double>(smallest, depth_[cells[static_cast<size_t>(m)]]);
+  return smallest;
 }
 
 double PotentialField::clearanceAt(const Configuration& c) const {
-  int i = 0, j = 0, k = 0;
-  cellOf(c, i, j, k);
-  const double u = (c.x - origin_.x()) / settings_.cell - 0.5, v = (c.y - origin_.y()) / settings_.cell - 0.5;
-  const int i0 = static_cast<int>(std::floor(u)), j0 = static_cast<int>(std::floor(v));
+  std::array<size_t, 4> cells{};
+  bool off_grid = false;
+  const int n = around(c, cells, off_grid);
+  if (off_grid) return 0.0;
   double smallest = std::numeric_limits<double>::infinity();
-  for (int dj = 0; dj <= 1; ++dj)
-    for (int di = 0; di <= 1; ++di)
-      smallest = contains(i0 + di, j0 + dj) ? std::min<double>(smallest, clearance_[index(i0 + di, j0 + dj, k)]) : 0.0;
+  for (int m = 0; m < n; ++m) smallest = std::min<double>(smallest, clearance_[cells[static_cast<size_t>(m)]]);
   return smallest;
+}
+
+Configuration PotentialField::configurationOf(size_t node) const {
+  const size_t nx = static_cast<size_t>(nx_), ny = static_cast<size_t>(ny_);
+  return configuration(static_cast<int>(node % nx), static_cast<int>((node / nx) % ny), static_cast<int>(node / (nx * ny)));
 }
 
 }  // namespace tactex::planning

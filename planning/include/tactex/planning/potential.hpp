@@ -5,6 +5,7 @@
 
 #include <tactex/planning/problem.hpp>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -59,6 +60,7 @@ class PotentialField {
   bool admissible(size_t index) const { return admissible_[index] != 0; }
   double clearance(size_t index) const { return clearance_[index]; }  // m: d of Eq. 4.3 (0 if inadmissible)
   Configuration configuration(int i, int j, int k) const;
+  Configuration configurationOf(size_t index) const;  // of a node index
   /// The cell of c (theta wrapped), or false when (x, y) is off the grid.
   bool cellOf(const Configuration& c, int& i, int& j, int& k) const;
 
@@ -85,6 +87,9 @@ class PotentialField {
   double seconds() const { return seconds_; }  // time to build the field
 
  private:
+  /// The on-grid cells (at most 4) around c's position in its nearest slice; off_grid when some are not.
+  int around(const Configuration& c, std::array<size_t, 4>& cells, bool& off_grid) const;
+
   PlannerSettings settings_;
   Footprint object_;
   Configuration start_;
