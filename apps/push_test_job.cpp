@@ -143,8 +143,10 @@ PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) 
         r.type = type;
         poses = world.objectPoses();
         const bool translate = std::string(type) == "translate";
-        planning::Footprint now = translate ? problem.object
-                                            : problemFor(scene, poses, target, rng, options.sample_spacing).object;
+        // The problem where the object now stands (after the translation, for the rotation).
+        const planning::PlanningProblem here =
+            translate ? problem : problemFor(scene, poses, target, rng, options.sample_spacing);
+        const planning::Footprint& now = here.object;
         PushAction action;
         if (translate) {
           const planning::TranslationalPush p = planning::translationalPush(now, translation, geometry);
@@ -171,7 +173,6 @@ PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) 
           r.planned_deg = plan.goal.theta / kDeg;
         }
         action.target = object.id;
-        const planning::PlanningProblem here = translate ? problem : problemFor(scene, poses, target, rng, options.sample_spacing);
         r.gripper_clearance_m = planning::gripperClearance(action, geometry, planning::SceneCollision(here));
         if (r.gripper_clearance_m < 0.0) {
           r.status = "not pushed: the fingers' path meets another object";
