@@ -16,6 +16,7 @@ std::string PushGeometrySettings::validate() const {
     return "max_slide, touch_tolerance, end_margin and hull_simplify must be >= 0";
   if (!(min_translation >= 0.0 && min_rotation_deg >= 0.0)) return "min_translation and min_rotation_deg must be >= 0";
   if (!(height > 0.0)) return "height must be positive";
+  if (support != Support::kRim && support != Support::kArea) return "unknown support";
   return "";
 }
 
@@ -44,6 +45,39 @@ std::optional<double> firstTouch(const std::vector<Vec2>& polygon, const Vec2& q
   const std::vector<double> t = crossings(polygon, q, d);
   if (t.empty()) return std::nullopt;
   return *std::min_element(t.begin(), t.end());
+}
+
+/// Mean distance of the polygon's area from `centre` (sampled on a 2 mm grid): the friction radius of
+/// a uniformly pressing support.
+double areaRadius(const std::vector<Vec2>& polygon, const Vec2& centre) {
+  Vec2 lo = polygon.front(), hi = lo;
+  for (const Vec2& p : polygon) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  double sum = 0.0;
+  long n = 0;
+  for (double x = lo.x() + 0.001; x < hi.x(); x += 0.002)
+    for (double y = lo.y() + 0.001; y < hi.y(); y += 0.002)
+      if (pointInPolygon(polygon, {x, y})) {
+        sum += (Vec2(x, y) - centre).norm();
+        ++n;
+      }
+  return n > 0 ? sum / static_cast<double>(n) : 0.0;
+}
+
+/// Mean distance of the polygon's outline from `centre`: the friction radius of a support pressing
+/// along the rim.
+double rimRadius(const std::vector<Vec2>& polygon, const Vec2& centre) {
+  double sum = 0.0, length = 0.0;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Vec2 a = polygon[i], b = polygon[(i + 1) % polygon.size()];
+    const double l = (b - a).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(l / 0.002)));
+    for (int k = 0; k < n; ++k) sum += (a + (b - a) * ((k + 0.5) / n) - centre).norm() * (l / n);
+    length += l;
+  }
+  return length > 0.0 ? sum / length : 0.0;
 }
 
 void check(const Footprint& footprint, const PushGeometrySettings& settings) {
@@ -172,13 +206,23 @@ RotationalPush rotationalPush(const Footprint& footprint, double angle, const Pu
   out.action.center = c;
   out.action.angle = angle;
   out.action.height = settings.height;
-  // The gripper's midpoint a finger radius off the face, facing it; carried about the centre.
+  // The centre the arc turns about: the geometric centre, or the quasi-static centre of rotation
+  // q = c - (rho^2 / d) u, u the unit vector from the centre to its foot on the line of force.
+  const Vec2 force = -best_normal;
+  const Vec2 foot = out.action.contact + (c - out.action.contact).dot(force) * force;
+  out.lever = (foot - c).norm();
+  out.friction_radius = settings.support == PushGeometrySettings::Support::kRim ? rimRadius(hull, c) : areaRadius(hull, c);
+  out.rotation_centre = c;
+  if (settings.quasi_static_rotation && out.lever > 1e-3)
+    out.rotation_centre = c - (out.friction_radius * out.friction_radius / out.lever) * (foot - c) / out.lever;
+  // The gripper's midpoint a finger radius off the face, facing it; carried about that centre.
+  const Vec2 q = out.rotation_centre;
   const Vec2 start = out.action.contact + settings.finger_radius * best_normal;
-  const double yaw0 = std::atan2(-best_normal.y(), -best_normal.x());
+  const double yaw0 = std::atan2(force.y(), force.x());
   const int steps = std::max(2, static_cast<int>(std::ceil(std::abs(angle) / (2.0 * M_PI / 180.0))));
   for (int k = 0; k <= steps; ++k) {
     const double phi = angle * static_cast<double>(k) / steps;
-    const Vec2 p = c + Eigen::Rotation2Dd(phi) * (start - c);
+    const Vec2 p = q + Eigen::Rotation2Dd(phi) * (start - q);
     out.action.waypoints.push_back({p.x(), p.y(), std::remainder(yaw0 + phi, 2.0 * M_PI)});
   }
   out.ok = true;

@@ -81,8 +81,21 @@ TEST(RotationalPush, ContactsAvoidCornersAndFaceAgainstTheTurn) {
     const Vec2 n = p.action.contact.y() > 0 ? Vec2(0, 1) : Vec2(0, -1);
     EXPECT_NEAR(std::cos(first.yaw) * -n.x() + std::sin(first.yaw) * -n.y(), 1.0, 1e-9);
     EXPECT_NEAR(std::remainder(last.yaw - first.yaw - angle, 2 * M_PI), 0.0, 1e-9);
-    const double r0 = std::hypot(first.x - f.centre.x(), first.y - f.centre.y());
-    EXPECT_NEAR(std::hypot(last.x - f.centre.x(), last.y - f.centre.y()), r0, 1e-9);
+    const Vec2 q = p.rotation_centre;
+    const double r0 = std::hypot(first.x - q.x(), first.y - q.y());
+    EXPECT_NEAR(std::hypot(last.x - q.x(), last.y - q.y()), r0, 1e-9);
+    // The quasi-static centre of rotation lies across the line of force from the contact, at
+    // rho^2 / d from the centre; the friction radius of a 12 x 6 cm rectangle's rim is 5.0 cm
+    // (mean of |r| over its outline), of its area 3.5 cm.
+    EXPECT_NEAR(p.friction_radius, 0.0504, 0.003);
+    PushGeometrySettings area = s;
+    area.support = PushGeometrySettings::Support::kArea;
+    EXPECT_NEAR(rotationalPush(f, angle, area).friction_radius, 0.035, 0.003);
+    EXPECT_NEAR((q - f.centre).norm(), p.friction_radius * p.friction_radius / p.lever, 1e-9);
+    const Vec2 force(std::cos(first.yaw), std::sin(first.yaw));
+    const double contact_side = (p.action.contact - f.centre).x() * force.y() - (p.action.contact - f.centre).y() * force.x();
+    const double centre_side = (q - f.centre).x() * force.y() - (q - f.centre).y() * force.x();
+    EXPECT_LT(contact_side * centre_side, 0.0);  // on the other side of the centre
   }
   // Near-circular footprints and tiny turns are no rotational push.
   std::vector<Vec2> round;

@@ -27,6 +27,15 @@ struct PushGeometrySettings {
   double min_translation = 0.005; // m: shorter planned translations give no translational push
   double min_rotation_deg = 2.0;  // deg: smaller planned turns give no rotational push
   double height = 0.02;           // m: push height above the support
+  bool quasi_static_rotation = true;  // rotational pushes turn the gripper about the centre of rotation
+                                      // that quasi-static pushing predicts for the contact (see
+                                      // rotationalPush); false: about the geometric centre (the thesis)
+  enum class Support { kRim, kArea };
+  Support support = Support::kRim;    // where the support presses, for the friction radius: along the
+                                      // footprint's outline (a rigid flat-bottomed object on a rigid
+                                      // table bears on its rim; MuJoCo's boxes rest on their corners) or
+                                      // evenly over its area (measured in push-test: the book turned
+                                      // 29.7 of 30 deg with the rim, 22.9 with the area)
   std::string validate() const;   // "" when usable
 };
 
@@ -50,6 +59,9 @@ struct RotationalPush {
                                      // are filled in too, for the record
   double normal_dot = 0.0;           // n . arc tangent at the contact (-1: the arc runs straight into the face)
   double end_distance = 0.0;         // m from the contact to its segment's nearer end
+  Vec2 rotation_centre = Vec2::Zero();  // what the gripper's arc turns about
+  double friction_radius = 0.0;      // m: mean distance of the supporting rim (or area) from the centre
+  double lever = 0.0;                // m: distance of the push's line of force from the centre
 };
 
 /// Sec. 4.3.2: the push that moves the footprint by `displacement` (plane frame, m).
@@ -63,6 +75,14 @@ TranslationalPush translationalPush(const Footprint& footprint, const Vec2& disp
 /// gripper faces the contact's face instead (both fingers on it: the contact keeps
 /// max(end_margin, finger_gap / 2 + 2 finger_radius) from the segment's ends) and follows the arc,
 /// turning with the face.
+/// The thesis turns the gripper about the geometric centre and notes that the object then also
+/// translates (Sec. 4.3.1). Pushed at one contact, an object on a uniformly rubbing support turns
+/// about the centre of rotation of quasi-static pushing: with the ellipsoidal limit surface
+/// (Lynch, Maekawa and Tanie 1992), at c^2 / d from the centre, across the line of force on the far
+/// side, where d is the lever of the force and c the friction radius (the mean distance of the
+/// supporting rim, or area, from the centre: PushGeometrySettings::support). With
+/// quasi_static_rotation the arc turns about that point, so the object turns by the planned angle;
+/// its centre then moves by |q - centre| 2 sin(angle / 2).
 RotationalPush rotationalPush(const Footprint& footprint, double angle, const PushGeometrySettings& settings = {});
 
 /// Smallest FCL signed distance (m) of the two fingers (squares of side 2 finger_radius) to the
