@@ -1,9 +1,10 @@
 #pragma once
 // The Stanford bunny range scans of $TACTEX_DATA_DIR/real/bunny for the ICP data tests and the ICP
 // benchmark. tactex::loadMesh cannot read them (they hold no faces, only a vertex list and a
-// range_grid, and assimp keeps only triangles), so this reads the vertex list itself.
+// range_grid, and assimp keeps only triangles); readPointsPly reads the vertex list.
 
 #include <tactex/models/pose.hpp>
+#include <tactex/models/ply_io.hpp>
 #include <tactex/solvers/normals.hpp>
 
 #include <Eigen/Core>
@@ -17,60 +18,8 @@
 
 namespace tactex::test {
 
-/// The vertices of an ASCII Stanford scan PLY whose first element is `vertex` with float x y z first.
-/// Throws std::runtime_error naming the file on anything else.
-inline std::vector<Eigen::Vector3f> readStanfordScan(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::string line;
-  auto next = [&]() {
-    if (!std::getline(in, line)) throw std::runtime_error(path + ": truncated header");
-    if (!line.empty() && line.back() == '\r') line.pop_back();  // the files have CRLF line endings
-  };
-  next();
-  if (line != "ply") throw std::runtime_error(path + ": not a PLY file");
-  long vertices = -1;
-  int properties = 0;
-  bool in_vertex = false;
-  for (next(); line != "end_header"; next()) {
-    std::istringstream words(line);
-    std::string word;
-    words >> word;
-    if (word == "format") {
-      words >> word;
-      if (word != "ascii") throw std::runtime_error(path + ": only ASCII PLY is read");
-    } else if (word == "element") {
-      std::string name;
-      long count = 0;
-      words >> name >> count;
-      in_vertex = name == "vertex";
-      if (in_vertex) {
-        if (vertices >= 0) throw std::runtime_error(path + ": two vertex elements");
-        vertices = count;
-      } else if (vertices < 0) {
-        throw std::runtime_error(path + ": vertex is not the first element");
-      }
-    } else if (word == "property" && in_vertex) {
-      std::string type, name;
-      words >> type >> name;
-      static const char* const kXyz[] = {"x", "y", "z"};
-      if (properties < 3 && (type != "float" || name != kXyz[properties]))
-        throw std::runtime_error(path + ": vertex properties must start with float x y z");
-      ++properties;
-    }
-  }
-  if (vertices < 0 || properties < 3) throw std::runtime_error(path + ": no vertex x y z");
-  std::vector<Eigen::Vector3f> points;
-  points.reserve(static_cast<size_t>(vertices));
-  for (long i = 0; i < vertices; ++i) {
-    if (!std::getline(in, line)) throw std::runtime_error(path + ": truncated vertex list");
-    std::istringstream words(line);
-    Eigen::Vector3f p;
-    if (!(words >> p.x() >> p.y() >> p.z())) throw std::runtime_error(path + ": bad vertex line");
-    points.push_back(p);
-  }
-  return points;
-}
+/// The vertices of a Stanford scan PLY (InputError naming the file when it cannot be read).
+inline std::vector<Eigen::Vector3f> readStanfordScan(const std::string& path) { return readPointsPly(path).points; }
 
 /// T_000_scan (maps scan points into bun000's frame) for `scan` (e.g. "bun045.ply") from bun.conf
 /// lines `bmesh FILE tx ty tz qx qy qz qw`. Convention (data README, real/bunny): with R(q) the

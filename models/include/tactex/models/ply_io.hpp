@@ -15,4 +15,15 @@ namespace tactex {
 void writePointsPly(const std::string& path, const std::vector<Eigen::Vector3f>& points,
                     const std::vector<Eigen::Vector3f>& normals = {}, const std::vector<Rgb8>& colors = {});
 
+/// Points of a PLY file's vertex element (ascii or binary_little_endian; x, y, z of any numeric
+/// type; nx ny nz and red green blue when present, else those outputs come back empty; other
+/// properties and elements are skipped). Throws InputError naming the file and the problem
+/// (missing, not PLY, unsupported format, no x y z, truncated, list properties in the vertex element).
+struct PlyPoints {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<Eigen::Vector3f> normals;
+  std::vector<Rgb8> colors;
+};
+PlyPoints readPointsPly(const std::string& path);
+
 }  // namespace tactex
