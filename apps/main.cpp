@@ -3,6 +3,7 @@
 #include "capture_job.hpp"
 #include "import_job.hpp"
 #include "inspect_job.hpp"
+#include "plan_job.hpp"
 #include "push_test_job.hpp"
 #include "perception_eval.hpp"
 #include "track_job.hpp"
@@ -155,6 +156,14 @@ int main(int argc, char** argv) {
   addTrackerOptions(track_eval_cmd, track_eval.tracker);
   track_eval_cmd->add_option("--work", track_eval.work, "Keep every run's capture in this folder (default: a temporary one, removed)");
 
+  tactex::PlanOptions plan;
+  auto* plan_cmd = app.add_subcommand("plan", "Plan the next pushes of one tracked model: potential, A* and NLopt, push geometry (plan.json, plan.png)");
+  plan_cmd->add_option("track", plan.track, "A `tactex track` output folder")->required();
+  plan_cmd->add_option("--model", plan.model, "Model id (track.json)")->required();
+  plan_cmd->add_option("--out", plan.out, "Output folder (replaced when complete)")->required();
+  plan_cmd->add_option("--scene", plan.scene, "Scene file: the robot's base and reach (without it, reach is unlimited)");
+  plan_cmd->add_option("--planner", plan.planner.kind, "astar or nlopt: whose plan gives the pushes")->capture_default_str();
+
   tactex::PushTestOptions push_test;
   std::string push_test_scene;
   auto* push_test_cmd = app.add_subcommand(
@@ -216,6 +225,11 @@ int main(int argc, char** argv) {
         std::cout << "\n";
       }
       std::cout << "  wrote " << track.out << "/ (track.json, models/, pictures) in " << s.seconds_total << " s\n";
+    } else if (*plan_cmd) {
+      const tactex::PlanSummary s = tactex::planFromTrack(plan);
+      std::cout << "plan " << plan.model << ": A* " << s.astar_status << " (" << s.astar_seconds * 1e3 << " ms), NLopt "
+                << s.nlopt_status << " (" << s.nlopt_seconds * 1e3 << " ms); " << s.actions << " push action(s)\n  wrote "
+                << plan.out << "/ (plan.json, plan.png)\n";
     } else if (*push_test_cmd) {
       const tactex::Scene scene = push_test_scene.empty()
                                       ? tactex::parseScene(tactex::embeddedDefaultScene(), "tabletop.yaml (embedded)", ".")

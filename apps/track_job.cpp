@@ -120,6 +120,11 @@ TrackSummary trackCapture(const TrackOptions& options, const Scene* scene) {
   j["capture"] = fs::absolute(options.capture).string();
   j["states"] = states;
   j["plane"] = {{"status", perception::toString(tracker.plane().status)}};
+  if (tracker.plane().status == perception::PlaneFitStatus::kOk) {  // n . p + d = 0, camera frame, n towards the camera
+    const Eigen::Vector3d& n = tracker.plane().plane.normal;
+    j["plane"]["normal"] = {n.x(), n.y(), n.z()};
+    j["plane"]["d"] = tracker.plane().plane.d;
+  }
   j["models"] = json::array();
   const Isometry3 T_world_camera = capture.T_world_camera.value_or(Isometry3::Identity());
   std::vector<Image<std::uint16_t>> labels(static_cast<size_t>(options.pictures ? states : 0),

@@ -51,6 +51,7 @@ std::vector<Vec2> projectToPlane(const std::vector<Eigen::Vector3f>& points_ref,
 std::string FootprintSettings::validate() const {
   if (!(grid > 0.0 && std::isfinite(grid))) return "grid must be positive";
   if (!(alpha > 0.0 && std::isfinite(alpha))) return "alpha must be positive";
+  if (!(min_coverage > 0.0 && min_coverage <= 1.0)) return "min_coverage must be in (0, 1]";
   if (!(circular_axis_ratio > 0.0 && circular_axis_ratio <= 1.0)) return "circular_axis_ratio must be in (0, 1]";
   if (!(circular_roundness > 0.0 && circular_roundness <= 1.0)) return "circular_roundness must be in (0, 1]";
   return "";
@@ -318,25 +319,40 @@ Footprint computeFootprint(const std::vector<Vec2>& points_plane, const Footprin
     f.status = FootprintStatus::kDegenerate;
     return f;
   }
-  std::vector<std::vector<int>> loops;
+  // The outer loop of largest area; alpha doubles until some triangle survives and the loop holds
+  // at least min_coverage of the points (a sparse or patchy model otherwise falls apart into pieces,
+  // the largest of which can be a sliver away from the centre).
+  double best_area = 0.0;
+  const double largest_circumradius = std::max_element(triangles.begin(), triangles.end(), [](const Triangle& a, const Triangle& b) {
+                                        return a.circumradius < b.circumradius;
+                                      })->circumradius;
   for (double alpha = settings.alpha;; alpha *= 2.0) {
     std::vector<Triangle> kept;
     for (const Triangle& t : triangles)
       if (t.circumradius <= alpha) kept.push_back(t);
     f.alpha = alpha;
     if (kept.empty()) continue;
-    loops = boundaryLoops(kept, points);
-    if (!loops.empty()) break;
-  }
-  double best_area = 0.0;
-  for (const std::vector<int>& loop : loops) {
-    std::vector<Vec2> polygon;
-    for (const int v : loop) polygon.push_back(points[static_cast<size_t>(v)]);
-    const double area = signedArea(polygon);
-    if (area > best_area) {  // outer loops run counter-clockwise (positive), holes clockwise
-      best_area = area;
-      f.hull = std::move(polygon);
+    best_area = 0.0;
+    f.hull.clear();
+    std::vector<int> best_loop;
+    for (const std::vector<int>& loop : boundaryLoops(kept, points)) {
+      std::vector<Vec2> polygon;
+      for (const int v : loop) polygon.push_back(points[static_cast<size_t>(v)]);
+      const double area = signedArea(polygon);
+      if (area > best_area) {  // outer loops run counter-clockwise (positive), holes clockwise
+        best_area = area;
+        f.hull = std::move(polygon);
+        best_loop = loop;
+      }
     }
+    if (f.hull.size() < 3) continue;
+    std::vector<std::uint8_t> on_hull(points.size(), 0);
+    for (const int v : best_loop) on_hull[static_cast<size_t>(v)] = 1;
+    size_t covered = 0;
+    for (size_t i = 0; i < points.size(); ++i) covered += on_hull[i] || pointInPolygon(f.hull, points[i]);
+    if (static_cast<double>(covered) >= settings.min_coverage * static_cast<double>(points.size()) ||
+        alpha >= largest_circumradius)
+      break;
   }
   if (f.hull.size() < 3) {
     f.status = FootprintStatus::kDegenerate;

@@ -24,7 +24,9 @@ std::vector<Vec2> projectToPlane(const std::vector<Eigen::Vector3f>& points_ref,
 struct FootprintSettings {
   double grid = 0.004;   // m: projected points are thinned to one per cell before the hull (and centre, PCA)
   double alpha = 0.015;  // m: alpha-shape radius; Delaunay triangles with a larger circumradius are cut
-                         // (doubled until some triangle stays: a sparse model still gets a hull)
+                         // (doubled until the hull holds min_coverage of the points: a sparse or patchy
+                         // model still gets one hull around it)
+  double min_coverage = 0.95;  // fraction of the thinned points inside (or on) the hull
   double circular_axis_ratio = 0.85;  // near-circular: l_2 / l_1 at least this ...
   double circular_roundness = 0.8;    // ... and 4 pi area / perimeter^2 at least this (a disc: 1, a square: 0.785)
   std::string validate() const;       // "" when usable
