@@ -240,7 +240,7 @@ int main(int argc, char** argv) {
                 << " m, unwanted rotation " << s.translate_median_unwanted_rot_deg << " deg; rotate: median error "
                 << s.rotate_median_error_deg << " deg, unwanted translation " << s.rotate_median_unwanted_trans_m
                 << " m; collisions with static objects " << s.collisions << ", left out of reach " << s.out_of_reach
-                << (s.simulation_failed ? "; the simulation diverged and the run stopped early" : "")
+                << (s.simulation_failures ? "; the simulation failed (MuJoCo diverged or flung the object) on " + std::to_string(s.simulation_failures) + " push(es)" : "")
                 << "\n  planning " << s.seconds_planning << " s, physics " << s.seconds_physics << " s; wrote "
                 << push_test.out << "/push_test.json\n";
     } else if (*inspect_cmd) {

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
@@ -97,7 +98,7 @@ nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : 
 PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) {
   if (const std::string p = options.validate(); !p.empty()) throw InputError("push-test: " + p);
   PushTestSummary summary;
-  sim::PhysicsWorld world(scene);
+  auto world = std::make_unique<sim::PhysicsWorld>(scene);
   std::mt19937_64 rng(options.seed);
   planning::PushGeometrySettings geometry;
   geometry.finger_radius = scene.robot.gripper.finger_radius;
@@ -105,16 +106,17 @@ PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) 
   const auto planner = planning::makePlanner(options.planner);
   const planning::Reach reach{scene.robot.base, scene.robot.reach_min, scene.robot.reach_max};
 
-  for (size_t target = 0; target < scene.objects.size() && !summary.simulation_failed; ++target) {
+  for (size_t target = 0; target < scene.objects.size(); ++target) {
     const SceneObject& object = scene.objects[target];
     if (object.is_static) continue;
     // Push heights as the scripted pushes use: a third of the object's height, within 1.5-5 cm.
     double top = 0.0;
     for (const Eigen::Vector3f& v : object.mesh.vertices) top = std::max(top, static_cast<double>(v.z()));
     geometry.height = std::clamp(0.35 * top, 0.015, 0.05);
-    for (int round = 0; round < options.pushes && !summary.simulation_failed; ++round) {
+    bool failed = false;  // the simulation diverged on this object: on to the next
+    for (int round = 0; round < options.pushes && !failed; ++round) {
       const auto t0 = std::chrono::steady_clock::now();
-      std::vector<Isometry3> poses = world.objectPoses();
+      std::vector<Isometry3> poses = world->objectPoses();
       const planning::PlanningProblem problem = problemFor(scene, poses, target, rng, options.sample_spacing);
       PushRecord base;
       base.object = object.id;
@@ -141,7 +143,7 @@ PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) 
       for (const char* type : {"translate", "rotate"}) {
         PushRecord r = base;
         r.type = type;
-        poses = world.objectPoses();
+        poses = world->objectPoses();
         const bool translate = std::string(type) == "translate";
         // The problem where the object now stands (after the translation, for the rotation).
         const planning::PlanningProblem here =
@@ -187,15 +189,25 @@ PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) 
         const auto tp = std::chrono::steady_clock::now();
         sim::PushOutcome outcome;
         try {
-          outcome = world.execute(action);
+          outcome = world->execute(action);
+          // A push that flings its object (over half a metre) is the same instability, undetected
+          // by MuJoCo's warnings.
+          const Vec3 before = outcome.poses_before[target].translation(), after = outcome.poses_after[target].translation();
+          if ((after - before).norm() > 0.5)
+            throw std::runtime_error("the simulation flung '" + object.id + "' " + std::to_string((after - before).norm()) + " m");
         } catch (const std::runtime_error& e) {
-          // MuJoCo diverged (a known instability of wedged boxes, see the closing notes): the world
-          // is unusable from here, so the run ends with what it has, this push recorded as failed.
+          // MuJoCo diverged (a known instability with the tall box, see notebooks_docs/planning.md):
+          // this push is recorded as failed, the world is rebuilt with every object where it stood
+          // before the push, and the run goes on with the next object.
           summary.seconds_physics += seconds(tp);
           r.status = std::string("simulation failed: ") + e.what();
           summary.pushes.push_back(r);
-          summary.simulation_failed = true;
+          ++summary.simulation_failures;
           std::cout << "  " << object.id << " push " << round + 1 << " " << type << ": " << r.status << "\n";
+          Scene restart = scene;
+          for (size_t i = 0; i < restart.objects.size(); ++i) restart.objects[i].T_world_object = poses[i];
+          world = std::make_unique<sim::PhysicsWorld>(restart);
+          failed = true;
           break;
         }
         summary.seconds_physics += seconds(tp);
@@ -251,7 +263,7 @@ PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) 
   j["rotate"] = {{"median_error_deg", number(summary.rotate_median_error_deg)},
                  {"median_unwanted_trans_m", number(summary.rotate_median_unwanted_trans_m)}};
   j["collisions"] = summary.collisions;
-  j["simulation_failed"] = summary.simulation_failed;
+  j["simulation_failures"] = summary.simulation_failures;
   j["out_of_reach"] = summary.out_of_reach;
   j["planned"] = summary.planned;
   j["executed"] = summary.executed;

@@ -44,7 +44,8 @@ struct PushTestSummary {
   int collisions = 0;                 // pushes that touched a static object
   int out_of_reach = 0;               // pushes after which the object's centre left the reach
   int planned = 0, executed = 0;
-  bool simulation_failed = false;     // MuJoCo diverged: the run stopped there
+  int simulation_failures = 0;        // pushes on which MuJoCo diverged or flung the object over 0.5 m (the world was rebuilt, that
+                                      // object's remaining pushes skipped)
   double seconds_planning = 0.0, seconds_physics = 0.0;
 };
 

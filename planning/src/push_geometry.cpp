@@ -39,12 +39,31 @@ std::vector<double> crossings(const std::vector<Vec2>& polygon, const Vec2& p, c
   return out;
 }
 
-/// Where a point finger moving along d on the line through q first meets the polygon (the smallest
-/// crossing parameter), or nothing when the line misses it.
-std::optional<double> firstTouch(const std::vector<Vec2>& polygon, const Vec2& q, const Vec2& d) {
-  const std::vector<double> t = crossings(polygon, q, d);
-  if (t.empty()) return std::nullopt;
-  return *std::min_element(t.begin(), t.end());
+/// The polygon's outline sampled every millimetre.
+std::vector<Vec2> outline(const std::vector<Vec2>& polygon) {
+  std::vector<Vec2> out;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Vec2 a = polygon[i], b = polygon[(i + 1) % polygon.size()];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.001)));
+    for (int k = 0; k < n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));
+  }
+  return out;
+}
+
+/// Where a finger (a disc of radius r; r = 0: a point) whose centre moves along d on the line
+/// through q first touches the outline: the smallest centre parameter t at which some outline
+/// point lies on the disc, or nothing when the disc's sweep misses the outline.
+std::optional<double> firstTouch(const std::vector<Vec2>& samples, const Vec2& q, const Vec2& d, double r) {
+  const Vec2 across(-d.y(), d.x());
+  const double reach = std::max(r, 0.0006);  // a point finger still meets the 1 mm samples
+  std::optional<double> best;
+  for (const Vec2& p : samples) {
+    const double lateral = (p - q).dot(across);
+    if (std::abs(lateral) > reach) continue;
+    const double t = (p - q).dot(d) - std::sqrt(std::max(0.0, r * r - lateral * lateral));
+    if (!best || t < *best) best = t;
+  }
+  return best;
 }
 
 /// Mean distance of the polygon's area from `centre` (sampled on a 2 mm grid): the friction radius of
@@ -111,11 +130,13 @@ TranslationalPush translationalPush(const Footprint& footprint, const Vec2& disp
   out.ray_point = c - farthest * d;
   // Step 4: slide across the push (bounded) to where both fingers touch at once; the nearest such
   // offset wins, none keeps the ray point. Offsets are tried every millimetre, outwards from 0.
+  // The fingers are discs (finger_radius) whose centres sit w either side of the gripper's midpoint.
   const double w = 0.5 * settings.finger_gap + settings.finger_radius;
+  const std::vector<Vec2> samples = outline(hull);
   const auto fingers = [&](double u, std::optional<double>& left, std::optional<double>& right) {
     const Vec2 mid = c + u * across;
-    left = firstTouch(hull, mid + w * across, d);
-    right = firstTouch(hull, mid - w * across, d);
+    left = firstTouch(samples, mid + w * across, d, settings.finger_radius);
+    right = firstTouch(samples, mid - w * across, d, settings.finger_radius);
   };
   double chosen = 0.0;
   bool both = false;
@@ -135,16 +156,17 @@ TranslationalPush translationalPush(const Footprint& footprint, const Vec2& disp
   std::optional<double> left, right;
   fingers(chosen, left, right);
   const Vec2 mid = c + chosen * across;
-  // The gripper's midpoint meets the object where its first finger does (crossings behind the
-  // centre are negative: the fingers come from behind), or, if neither finger line meets the hull,
-  // where the ray did.
+  // The gripper's midpoint when its first finger touches (parameters behind the centre are
+  // negative: the fingers come from behind); the action's contact is a finger radius ahead of it
+  // (gripperWaypoints sets the gripper back by that). If neither finger meets the hull, the ray's point.
   const double inf = std::numeric_limits<double>::infinity();
-  const double first = (left || right) ? std::min(left.value_or(inf), right.value_or(inf)) : -farthest;
-  out.finger_contacts = {mid + w * across + left.value_or(first) * d, mid - w * across + right.value_or(first) * d};
+  const double r = settings.finger_radius;
+  const double first = (left || right) ? std::min(left.value_or(inf), right.value_or(inf)) : -farthest - r;
+  out.finger_contacts = {mid + w * across + (left.value_or(first) + r) * d, mid - w * across + (right.value_or(first) + r) * d};
   out.slide = chosen;
   out.both_fingers = both;
   out.action.type = PushAction::Type::kTranslate;
-  out.action.contact = mid + first * d;
+  out.action.contact = mid + (first + r) * d;
   out.action.direction = d;
   out.action.distance = distance;
   out.action.height = settings.height;

@@ -26,9 +26,9 @@ TEST(TranslationalPush, ARectangleIsPushedAtTheMiddleOfTheOppositeEdgeWithBothFi
     // 2 mm inside the true outline).
     const double half = std::abs(d.dot(along)) > 0.5 ? 0.05 : 0.03;
     EXPECT_NEAR((p.action.contact - (centre - half * d)).norm(), 0.0, 0.003) << d.transpose();
-    // The fingers (point fingers 2 (2.5 + 0.8) = 6.6 cm apart) both touch the 10 cm faces; the 6 cm
-    // ends are narrower than their span, and the push point stays at the ray's.
-    EXPECT_EQ(p.both_fingers, half == 0.03);
+    // The fingers (discs of 8 mm radius, centres 2 (2.5 + 0.8) = 6.6 cm apart) both touch the 10 cm
+    // faces, and the 6 cm ends at their corners.
+    EXPECT_TRUE(p.both_fingers);
     EXPECT_NEAR(p.slide, 0.0, 1e-12);
     EXPECT_NEAR((p.action.direction - d).norm(), 0.0, 1e-12);  // fingers orthogonal to the push
     EXPECT_NEAR(p.action.distance, 0.04, 1e-12);

@@ -1,8 +1,10 @@
 #pragma once
 // Where and how to push (thesis Sec. 4.3): a planned motion split into a translational push
 // (Sec. 4.3.2, Fig. 4.3-4.4) and a rotational one (Sec. 4.3.3, Fig. 4.5), as the physics issue's
-// push actions (models/push_action.hpp), in the plane frame. The two fingers are points in the
-// planning (as in the thesis), side by side across the push direction.
+// push actions (models/push_action.hpp), in the plane frame. The two fingers sit side by side
+// across the push direction; the thesis plans with point fingers, here the translational push
+// meets the outline with discs of the finger's radius (a can between point fingers 6.6 cm apart
+// seemed touched at its equator, and was pushed 1.5 of 3.3 cm).
 
 #include <tactex/models/push_action.hpp>
 #include <tactex/planning/collision.hpp>
@@ -47,7 +49,8 @@ struct TranslationalPush {
   Vec2 ray_point = Vec2::Zero();     // the farthest border point on the ray from the centre against the push
   double slide = 0.0;                // m, how far across the push the point was moved
   bool both_fingers = false;         // both fingers touch within touch_tolerance
-  std::array<Vec2, 2> finger_contacts{Vec2::Zero(), Vec2::Zero()};  // where each finger first touches
+  std::array<Vec2, 2> finger_contacts{Vec2::Zero(), Vec2::Zero()};  // each finger's front (its centre
+                                     // plus a radius along the push) when it first touches
 };
 
 struct RotationalPush {
