@@ -147,11 +147,7 @@ PlanResult AStarPlanner::plan(const PotentialField& field, const SceneCollision&
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   r.start = field.start();
-  const auto finish = [&](PlanStatus status) {
-    r.status = status;
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return r;
-  };
+  const auto finish = [&](PlanStatus status) { return finished(r, status, t0); };
   if (!field.hasAdmissible()) return finish(PlanStatus::kNoAdmissibleGoal);
   int si = 0, sj = 0, sk = 0;
   if (!field.cellOf(field.start(), si, sj, sk)) return finish(PlanStatus::kStartInvalid);
@@ -172,6 +168,12 @@ PlanResult AStarPlanner::plan(const PotentialField& field, const SceneCollision&
   r.path.front() = r.start;  // the exact start, not its cell's centre
   checkPlan(collision, r);
   return finish(PlanStatus::kOk);
+}
+
+PlanResult finished(PlanResult result, PlanStatus status, std::chrono::steady_clock::time_point start) {
+  result.status = status;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
 }
 
 void checkPlan(const SceneCollision& collision, PlanResult& result) {

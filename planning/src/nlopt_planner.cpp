@@ -31,11 +31,7 @@ PlanResult NloptPlanner::plan(const PotentialField& field, const SceneCollision&
   const PlannerSettings& s = field.settings();
   PlanResult r;
   r.start = field.start();
-  const auto finish = [&](PlanStatus status) {
-    r.status = status;
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return r;
-  };
+  const auto finish = [&](PlanStatus status) { return finished(r, status, t0); };
   const double margin = s.clearance;
   const auto config = [](const std::vector<double>& x) { return Configuration{x[0], x[1], x[2]}; };
   int si = 0, sj = 0, sk = 0;

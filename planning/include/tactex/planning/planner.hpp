@@ -6,6 +6,7 @@
 #include <tactex/planning/collision.hpp>
 #include <tactex/planning/potential.hpp>
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,5 +47,8 @@ std::unique_ptr<PushPlanner> makePlanner(const PlannerSettings& settings);
 
 /// FCL's verdict on a plan: fills path_free and goal_clearance (used by both planners).
 void checkPlan(const SceneCollision& collision, PlanResult& result);
+
+/// `result` with `status` and the seconds since `start`: the planners' common exit.
+PlanResult finished(PlanResult result, PlanStatus status, std::chrono::steady_clock::time_point start);
 
 }  // namespace tactex::planning
