@@ -110,8 +110,9 @@ PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) 
     const SceneObject& object = scene.objects[target];
     if (object.is_static) continue;
     // Push heights as the scripted pushes use: a third of the object's height, within 1.5-5 cm.
+    const Isometry3 T_world_object = world->objectPoses()[target];
     double top = 0.0;
-    for (const Eigen::Vector3f& v : object.mesh.vertices) top = std::max(top, static_cast<double>(v.z()));
+    for (const Eigen::Vector3f& v : object.mesh.vertices) top = std::max(top, (T_world_object * v.cast<double>()).z());
     geometry.height = std::clamp(0.35 * top, 0.015, 0.05);
     bool failed = false;  // the simulation diverged on this object: on to the next
     for (int round = 0; round < options.pushes && !failed; ++round) {
