@@ -12,6 +12,7 @@
 #include <tactex/models/action_io.hpp>
 #include <tactex/models/error.hpp>
 #include <tactex/models/scene_io.hpp>
+#include <tactex/models/ycb.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -178,6 +179,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   push_test_cmd->add_option("--xi1", push_test.planner.xi1, "Preferred distance factor along o_1 (planner.xi1)")->capture_default_str();
   push_test_cmd->add_option("--xi2", push_test.planner.xi2, "Preferred distance factor along o_2 (planner.xi2)")->capture_default_str();
+  bool push_test_ycb = false;
+  std::string push_test_data = std::getenv("TACTEX_DATA_DIR") ? std::getenv("TACTEX_DATA_DIR") : "";
+  push_test_cmd->add_flag("--ycb", push_test_ycb, "Also push each YCB object alone (boxes, cans, the others) from the data folder");
+  push_test_cmd->add_option("--data-dir", push_test_data, "Data folder with objects/ycb (default: $TACTEX_DATA_DIR)");
 
   try {
     app.parse(argc, argv);
@@ -234,7 +239,12 @@ int main(int argc, char** argv) {
       const tactex::Scene scene = push_test_scene.empty()
                                       ? tactex::parseScene(tactex::embeddedDefaultScene(), "tabletop.yaml (embedded)", ".")
                                       : tactex::loadScene(push_test_scene);
-      const tactex::PushTestSummary s = tactex::runPushTest(scene, push_test);
+      std::vector<tactex::Scene> scenes{scene};
+      if (push_test_ycb) {
+        if (push_test_data.empty()) throw tactex::InputError("push-test --ycb: no data folder (set TACTEX_DATA_DIR or --data-dir)");
+        for (const std::string& name : tactex::ycbObjectNames()) scenes.push_back(tactex::loneYcbScene(scene, push_test_data, name));
+      }
+      const tactex::PushTestSummary s = tactex::runPushTest(scenes, push_test);
       std::cout << "push-test (" << push_test.planner.kind << ", oracle models): " << s.executed << " pushes executed of "
                 << s.planned << " plans; translate: median error " << s.translate_median_error_m
                 << " m, unwanted rotation " << s.translate_median_unwanted_rot_deg << " deg; rotate: median error "

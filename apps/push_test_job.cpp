@@ -95,11 +95,11 @@ nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : 
 
 }  // namespace
 
-PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) {
-  if (const std::string p = options.validate(); !p.empty()) throw InputError("push-test: " + p);
-  PushTestSummary summary;
+namespace {
+
+/// The planned pushes of every movable object of one scene, appended to `summary`.
+void pushScene(const Scene& scene, const PushTestOptions& options, std::mt19937_64& rng, PushTestSummary& summary) {
   auto world = std::make_unique<sim::PhysicsWorld>(scene);
-  std::mt19937_64 rng(options.seed);
   planning::PushGeometrySettings geometry;
   geometry.finger_radius = scene.robot.gripper.finger_radius;
   geometry.finger_gap = scene.robot.gripper.finger_gap;
@@ -121,6 +121,7 @@ PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) 
       const planning::PlanningProblem problem = problemFor(scene, poses, target, rng, options.sample_spacing);
       PushRecord base;
       base.object = object.id;
+      base.scene = scene.source;
       base.round = round;
       if (problem.object.status != planning::FootprintStatus::kOk) {
         base.type = "plan";
@@ -240,6 +241,23 @@ PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) 
       }
     }
   }
+}
+
+}  // namespace
+
+PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) {
+  return runPushTest(std::vector<Scene>{scene}, options);
+}
+
+PushTestSummary runPushTest(const std::vector<Scene>& scenes, const PushTestOptions& options) {
+  if (const std::string p = options.validate(); !p.empty()) throw InputError("push-test: " + p);
+  if (scenes.empty()) throw InputError("push-test: no scene to push");
+  PushTestSummary summary;
+  std::mt19937_64 rng(options.seed);
+  for (const Scene& scene : scenes) {
+    std::cout << "scene " << scene.source << "\n";
+    pushScene(scene, options, rng, summary);
+  }
   std::vector<double> te, tu, re, ru;
   for (const PushRecord& r : summary.pushes) {
     if (!r.executed || r.status != "ok") continue;
@@ -270,7 +288,7 @@ PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options) 
   j["executed"] = summary.executed;
   j["seconds"] = {{"planning", summary.seconds_planning}, {"physics", summary.seconds_physics}};
   for (const PushRecord& r : summary.pushes) {
-    j["pushes"].push_back({{"object", r.object}, {"round", r.round}, {"type", r.type}, {"status", r.status},
+    j["pushes"].push_back({{"scene", r.scene}, {"object", r.object}, {"round", r.round}, {"type", r.type}, {"status", r.status},
                            {"executed", r.executed},
                            {"planned", r.type == "rotate" ? number(r.planned_deg) : number(r.planned_m)},
                            {"executed_motion", r.type == "rotate" ? number(r.executed_deg) : number(r.executed_m)},

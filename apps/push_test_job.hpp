@@ -25,6 +25,7 @@ struct PushTestOptions {
 };
 
 struct PushRecord {
+  std::string scene;                  // the scene's source (file, or "lone NAME" for a YCB object)
   std::string object;
   int round = 0;                      // which planned push of this object
   std::string type;                   // translate | rotate
@@ -50,5 +51,7 @@ struct PushTestSummary {
 };
 
 PushTestSummary runPushTest(const Scene& scene, const PushTestOptions& options);
+/// The same over several scenes, one after the other, into one summary (push_test.json).
+PushTestSummary runPushTest(const std::vector<Scene>& scenes, const PushTestOptions& options);
 
 }  // namespace tactex

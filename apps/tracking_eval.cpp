@@ -137,23 +137,25 @@ void addRun(std::map<std::string, Tally>& tallies, const Scene& scene, const Tra
 
 }  // namespace
 
+Scene loneYcbScene(const Scene& base, const std::string& data_dir, const std::string& name) {
+  Scene s = base;
+  s.objects.clear();
+  s.source = "lone " + name;
+  SceneObject o = loadYcbObject((fs::path(data_dir) / "objects/ycb").string(), name, Pose2{0.05, 0.0, 0.3});
+  o.mask_value = 1;
+  o.color = Rgb8{200, 120, 60};
+  s.objects.push_back(std::move(o));
+  if (const std::string problem = checkScene(s); !problem.empty()) throw InputError(s.source, problem);
+  return s;
+}
+
 int evaluateTracking(const TrackingEvalOptions& options) {
   if (const std::string problem = options.validate(); !problem.empty()) throw InputError(problem);
   std::vector<Scene> scenes;
   if (options.default_scene) scenes.push_back(parseScene(embeddedDefaultScene(), "tabletop.yaml (embedded)", "."));
   if (options.ycb && !options.data_dir.empty()) {
-    Scene empty = parseScene(embeddedDefaultScene(), "tabletop.yaml (embedded)", ".");
-    empty.objects.clear();
-    for (const std::string& name : ycbObjectNames()) {
-      Scene s = empty;
-      s.source = "lone " + name;
-      SceneObject o = loadYcbObject((fs::path(options.data_dir) / "objects/ycb").string(), name, Pose2{0.05, 0.0, 0.3});
-      o.mask_value = 1;
-      o.color = Rgb8{200, 120, 60};
-      s.objects.push_back(std::move(o));
-      if (const std::string problem = checkScene(s); !problem.empty()) throw InputError(s.source, problem);
-      scenes.push_back(std::move(s));
-    }
+    const Scene base = parseScene(embeddedDefaultScene(), "tabletop.yaml (embedded)", ".");
+    for (const std::string& name : ycbObjectNames()) scenes.push_back(loneYcbScene(base, options.data_dir, name));
   }
   const bool keep = !options.work.empty();  // --work keeps every run's capture there
   const std::string temp_dir = (fs::temp_directory_path() / ("tactex-eval-tracking-" + std::to_string(getpid()))).string();

@@ -27,4 +27,9 @@ struct TrackingEvalOptions {
 /// Simulates, tracks and prints the figures (per object and pooled). Returns 0.
 int evaluateTracking(const TrackingEvalOptions& options);
 
+/// `base` (its table, camera, robot) with its objects replaced by the YCB object `name` of
+/// `data_dir`/objects/ycb alone, near the table's centre; source "lone NAME". InputError when the
+/// mesh cannot be loaded.
+Scene loneYcbScene(const Scene& base, const std::string& data_dir, const std::string& name);
+
 }  // namespace tactex

@@ -188,39 +188,44 @@ RotationalPush rotationalPush(const Footprint& footprint, double angle, const Pu
   const std::vector<Vec2> hull = simplifyPolygon(footprint.hull, settings.hull_simplify);
   const Vec2& c = footprint.centre;
   const double sign = angle > 0.0 ? 1.0 : -1.0;
-  const double margin = std::max(settings.end_margin, 0.5 * settings.finger_gap + 2.0 * settings.finger_radius);
-  double best = std::numeric_limits<double>::infinity(), best_radius = 0.0;
+  // Both fingers on the contact's face where a face is long enough (their span plus a radius
+  // from its ends), else one finger (the other held out along the face's normal).
+  const double two_fingers = std::max(settings.end_margin, 0.5 * settings.finger_gap + 2.0 * settings.finger_radius);
+  const double one_finger = std::max(settings.end_margin, 2.0 * settings.finger_radius);
+  double best = std::numeric_limits<double>::infinity();
   Vec2 best_normal = Vec2::Zero();
-  for (size_t i = 0; i < hull.size(); ++i) {
-    const Vec2 a = hull[i], b = hull[(i + 1) % hull.size()];
-    const double length = (b - a).norm();
-    if (!(length > 2.0 * margin)) continue;  // too short to keep off its ends
-    const Vec2 e = (b - a) / length;
-    const Vec2 normal(e.y(), -e.x());  // outward (counter-clockwise hull)
-    for (double s = margin; s <= length - margin + 1e-12; s += 0.002) {
-      const Vec2 p = a + s * e;
-      const Vec2 radial = p - c;
-      const double r = radial.norm();
-      if (!(r > 1e-3)) continue;
-      // Step 4: the push direction is the arc's tangent, perpendicular to (c - s); the contact is
-      // where the hull's normal is most opposed to it (the largest angle between them).
-      const Vec2 tangent = sign * Vec2(-radial.y(), radial.x()) / r;
-      const double dot = normal.dot(tangent);
-      if (dot < best - 1e-9 || (std::abs(dot - best) <= 1e-9 && r > best_radius)) {
-        best = dot;
-        best_radius = r;
-        out.action.contact = p;
-        out.end_distance = std::min(s, length - s);
-        best_normal = normal;
+  for (const double margin : {two_fingers, one_finger}) {
+    double best_radius = 0.0;
+    for (size_t i = 0; i < hull.size(); ++i) {
+      const Vec2 a = hull[i], b = hull[(i + 1) % hull.size()];
+      const double length = (b - a).norm();
+      if (!(length > 2.0 * margin)) continue;  // too short to keep off its ends
+      const Vec2 e = (b - a) / length;
+      const Vec2 normal(e.y(), -e.x());  // outward (counter-clockwise hull)
+      for (double s = margin; s <= length - margin + 1e-12; s += 0.002) {
+        const Vec2 p = a + s * e;
+        const Vec2 radial = p - c;
+        const double r = radial.norm();
+        if (!(r > 1e-3)) continue;
+        // Step 4: the push direction is the arc's tangent, perpendicular to (c - s); the contact is
+        // where the hull's normal is most opposed to it (the largest angle between them).
+        const Vec2 tangent = sign * Vec2(-radial.y(), radial.x()) / r;
+        const double dot = normal.dot(tangent);
+        if (dot < best - 1e-9 || (std::abs(dot - best) <= 1e-9 && r > best_radius)) {
+          best = dot;
+          best_radius = r;
+          out.action.contact = p;
+          out.end_distance = std::min(s, length - s);
+          best_normal = normal;
+        }
       }
     }
+    out.both_fingers = margin == two_fingers;
+    if (std::isfinite(best) && best < 0.0) break;  // two fingers where they find a contact
+    best = std::numeric_limits<double>::infinity();
   }
   if (!std::isfinite(best)) {
-    out.why = "no hull segment is long enough for both fingers away from its ends";
-    return out;
-  }
-  if (!(best < 0.0)) {
-    out.why = "no contact faces against the turn";
+    out.why = "no contact faces against the turn away from the hull's corners";
     return out;
   }
   out.normal_dot = best;
@@ -237,10 +242,15 @@ RotationalPush rotationalPush(const Footprint& footprint, double angle, const Pu
   out.rotation_centre = c;
   if (settings.quasi_static_rotation && out.lever > 1e-3)
     out.rotation_centre = c - (out.friction_radius * out.friction_radius / out.lever) * (foot - c) / out.lever;
-  // The gripper's midpoint a finger radius off the face, facing it; carried about that centre.
+  // The gripper a finger radius off the face, facing it (both fingers on the face) or turned a
+  // quarter so its fingers line up along the normal (one finger on the face, the other outside);
+  // carried about that centre.
   const Vec2 q = out.rotation_centre;
-  const Vec2 start = out.action.contact + settings.finger_radius * best_normal;
-  const double yaw0 = std::atan2(force.y(), force.x());
+  const double w = 0.5 * settings.finger_gap + settings.finger_radius;
+  const Vec2 finger = out.action.contact + settings.finger_radius * best_normal;
+  const Vec2 start = out.both_fingers ? finger : Vec2(finger + w * best_normal);
+  const double yaw0 = out.both_fingers ? std::atan2(force.y(), force.x())
+                                       : std::atan2(best_normal.y(), best_normal.x()) - 0.5 * M_PI;
   const int steps = std::max(2, static_cast<int>(std::ceil(std::abs(angle) / (2.0 * M_PI / 180.0))));
   for (int k = 0; k <= steps; ++k) {
     const double phi = angle * static_cast<double>(k) / steps;

@@ -62,6 +62,8 @@ struct RotationalPush {
                                      // are filled in too, for the record
   double normal_dot = 0.0;           // n . arc tangent at the contact (-1: the arc runs straight into the face)
   double end_distance = 0.0;         // m from the contact to its segment's nearer end
+  bool both_fingers = true;          // both fingers on the face; false: one (faces shorter than the
+                                     // fingers' span, as on small boxes)
   Vec2 rotation_centre = Vec2::Zero();  // what the gripper's arc turns about
   double friction_radius = 0.0;      // m: mean distance of the supporting rim (or area) from the centre
   double lever = 0.0;                // m: distance of the push's line of force from the centre
@@ -77,7 +79,8 @@ TranslationalPush translationalPush(const Footprint& footprint, const Vec2& disp
 /// would land inside the object wherever the face is not perpendicular to the tangent. Here the
 /// gripper faces the contact's face instead (both fingers on it: the contact keeps
 /// max(end_margin, finger_gap / 2 + 2 finger_radius) from the segment's ends) and follows the arc,
-/// turning with the face.
+/// turning with the face. Where no face is that long, one finger pushes (max(end_margin,
+/// 2 finger_radius) from the ends) with the gripper turned a quarter, the other finger outside.
 /// The thesis turns the gripper about the geometric centre and notes that the object then also
 /// translates (Sec. 4.3.1). Pushed at one contact, an object on a uniformly rubbing support turns
 /// about the centre of rotation of quasi-static pushing: with the ellipsoidal limit surface
