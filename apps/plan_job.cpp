@@ -210,8 +210,11 @@ PlanSummary planFromTrack(const PlanOptions& options) {
   for (const Vec2& p : problem.table) table_centre += p;
   table_centre /= static_cast<double>(problem.table.size());
   problem.reach = {table_centre, 0.0, 100.0};
+  planning::PushGeometrySettings geometry;  // the scene's gripper, else the defaults
   if (!options.scene.empty()) {
     const Scene scene = loadScene(options.scene);
+    geometry.finger_radius = scene.robot.gripper.finger_radius;
+    geometry.finger_gap = scene.robot.gripper.finger_gap;
     const Isometry3 T_world_camera = capture.T_world_camera.value_or(scene.camera.T_world_camera);
     const Vec3 base = T_plane_camera * (T_world_camera.inverse() * Vec3(scene.robot.base.x(), scene.robot.base.y(), 0.0));
     problem.reach = {base.head<2>(), scene.robot.reach_min, scene.robot.reach_max};
@@ -241,12 +244,6 @@ PlanSummary planFromTrack(const PlanOptions& options) {
   j["planners"] = {{"astar", planJson(astar)}, {"nlopt", planJson(nlopt)}};
   j["planner"] = options.planner.kind;
   j["actions"] = json::array();
-  planning::PushGeometrySettings geometry;
-  if (!options.scene.empty()) {
-    const Scene scene = loadScene(options.scene);
-    geometry.finger_radius = scene.robot.gripper.finger_radius;
-    geometry.finger_gap = scene.robot.gripper.finger_gap;
-  }
   std::vector<PushAction> actions;
   if (chosen.status == planning::PlanStatus::kOk) {
     const Vec2 translation(chosen.goal.x - chosen.start.x, chosen.goal.y - chosen.start.y);

@@ -177,7 +177,9 @@ void pushScene(const Scene& scene, const PushTestOptions& options, std::mt19937_
           r.planned_deg = plan.goal.theta / kDeg;
         }
         action.target = object.id;
-        r.gripper_clearance_m = planning::gripperClearance(action, geometry, planning::SceneCollision(here));
+        // The planning's FCL scene serves the translation; the rotation's is built where the object now is.
+        r.gripper_clearance_m = translate ? planning::gripperClearance(action, geometry, collision)
+                                          : planning::gripperClearance(action, geometry, planning::SceneCollision(here));
         if (r.gripper_clearance_m < 0.0) {
           r.status = "not pushed: the fingers' path meets another object";
           summary.pushes.push_back(r);

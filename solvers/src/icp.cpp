@@ -255,12 +255,15 @@ bool degenerate(const Pass& pass, const Matrix6d& H, const Eigen::MatrixXd& basi
   Vector6d scale;
   scale << 1.0 / L, 1.0 / L, 1.0 / L, 1.0, 1.0, 1.0;
   const Matrix6d Hc = scale.asDiagonal() * (A.transpose() * H * A) * scale.asDiagonal();
+  const auto rankDeficient = [](const auto& eigen) {
+    if (eigen.info() != Eigen::Success) return true;
+    const double largest = eigen.eigenvalues()[eigen.eigenvalues().size() - 1];
+    return !(largest > 0.0) || !(eigen.eigenvalues()[0] > kDegenerateRatio * largest);
+  };
+  if (basis.size() == 0) return rankDeficient(Eigen::SelfAdjointEigenSolver<Matrix6d>(Hc, Eigen::EigenvaluesOnly));
   // A planar subspace (turns about n, slides across it) maps onto itself under A and the scaling.
-  const Eigen::MatrixXd Hr = basis.size() == 0 ? Eigen::MatrixXd(Hc) : Eigen::MatrixXd(basis.transpose() * Hc * basis);
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(Hr, Eigen::EigenvaluesOnly);
-  if (eigen.info() != Eigen::Success) return true;
-  const double largest = eigen.eigenvalues()[eigen.eigenvalues().size() - 1];
-  return !(largest > 0.0) || !(eigen.eigenvalues()[0] > kDegenerateRatio * largest);
+  const Eigen::Matrix3d Hr = basis.transpose() * Hc * basis;
+  return rankDeficient(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(Hr, Eigen::EigenvaluesOnly));
 }
 
 /// Weighted closed-form rigid fit p' -> q (Umeyama 1991 without scale); false if degenerate.
