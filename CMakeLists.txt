@@ -30,6 +30,7 @@ add_subdirectory(solvers)
 add_subdirectory(sim)
 add_subdirectory(perception)
 add_subdirectory(planning)
+add_subdirectory(experiments)
 add_subdirectory(apps)
 
 if(TACTEX_BUILD_TESTS)

@@ -1,5 +1,5 @@
 # Two set-up commands for a fresh Debian 12 machine (as root):
-#   make demo   install packages, build (Release), push the default scene and capture it into out/demo/
+#   make demo   install packages, build (Release), explore the default scene into out/demo/
 #   make test   install packages, build, run the test suite (ctest)
 # Variables: BUILD_DIR (build), JOBS (all cores), WERROR (ON in CI), CTEST_ARGS.
 
@@ -21,7 +21,7 @@ build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 demo: build
-	$(BUILD_DIR)/apps/tactex demo --out out/demo
+	$(BUILD_DIR)/apps/tactex explore --out out/demo
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure --timeout 900 -j $(JOBS) $(CTEST_ARGS)

@@ -1,6 +1,7 @@
 // tactex — command-line entry point. Each subcommand fills the same settings structs that YAML does.
 
 #include "capture_job.hpp"
+#include "explore_job.hpp"
 #include "import_job.hpp"
 #include "inspect_job.hpp"
 #include "plan_job.hpp"
@@ -16,6 +17,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -184,6 +186,20 @@ int main(int argc, char** argv) {
   push_test_cmd->add_flag("--ycb", push_test_ycb, "Also push each YCB object alone (boxes, cans, the others) from the data folder");
   push_test_cmd->add_option("--data-dir", push_test_data, "Data folder with objects/ycb (default: $TACTEX_DATA_DIR)");
 
+  tactex::ExploreOptions explore;
+  std::uint64_t explore_seed = 0;
+  bool print_config = false;
+  auto* explore_cmd = app.add_subcommand(
+      "explore", "Autonomous exploration: push every candidate, track, merge, plan, until each object is known (summary.json, report)");
+  explore_cmd->add_option("--scene", explore.scene, "Scene file (YAML; default: the embedded tabletop scene)");
+  explore_cmd->add_option("--out", explore.out, "Output folder (replaced when complete)");
+  explore_cmd->add_option("--config", explore.config, "Configuration (YAML, see configs/explore/default.yaml; unknown keys are errors)");
+  auto* seed_option = explore_cmd->add_option("--seed", explore_seed, "Seed of every random choice (overrides the configuration's)");
+  explore_cmd->add_option("--planner", explore.planner, "astar or nlopt (overrides planner.kind)");
+  explore_cmd->add_option("--replay", explore.replay, "Replay this capture through the sensor interface instead of simulating");
+  explore_cmd->add_flag("!--no-pictures", explore.pictures, "Do not write overlays/");
+  explore_cmd->add_flag("--print-config", print_config, "Print the effective configuration as JSON and exit");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -191,7 +207,41 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*render_cmd) {
+    if (*explore_cmd) {
+      if (*seed_option) explore.seed = explore_seed;
+      if (print_config) {
+        tactex::experiments::ExploreSettings settings =
+            explore.config.empty() ? tactex::experiments::ExploreSettings{} : tactex::experiments::loadExploreSettings(explore.config);
+        if (explore.seed) settings.seed = *explore.seed;
+        std::cout << tactex::experiments::exploreSettingsJson(settings) << "\n";
+        return 0;
+      }
+      const tactex::ExploreSummary s = tactex::runExplore(explore);
+      const tactex::experiments::ExploreResult& r = s.result;
+      std::cout << "explore: " << tactex::experiments::toString(r.status) << ", " << r.objects.size() << " object(s), "
+                << r.steps.size() << " step(s), " << r.tracker->observations().size() << " state(s) in " << r.wall_seconds
+                << " s (sensing " << r.seconds.sensing << ", perception " << r.seconds.perception << ", planning "
+                << r.seconds.planning << ", physics " << r.seconds.physics << ")\n";
+      for (const tactex::experiments::ObjectScore& o : s.scores.objects) {
+        std::cout << "  " << (o.id.empty() ? "-" : o.id) << (o.true_id.empty() ? "" : " = " + o.true_id) << ": "
+                  << (o.movable ? "movable" : "not movable") << ", " << o.pushes << " push(es), stop " << o.stop_reason;
+        if (std::isfinite(o.recall))
+          std::cout << "; recall " << o.recall << ", false positives " << o.false_positive_rate << ", IoU " << o.iou;
+        if (std::isfinite(o.chamfer_mean_m))
+          std::cout << "; Chamfer " << o.chamfer_mean_m * 1e3 << " mm (p95 " << o.chamfer_p95_m * 1e3 << "), completeness " << o.completeness;
+        std::cout << "\n";
+      }
+      if (!s.scores.unmatched_true_objects.empty()) {
+        std::cout << "  not found:";
+        for (const std::string& id : s.scores.unmatched_true_objects) std::cout << " " << id;
+        std::cout << "\n";
+      }
+      std::cout << "  push error: translate median " << s.scores.translate_push_error_median_m << " m, rotate median "
+                << s.scores.rotate_push_error_median_deg << " deg; tracking median " << s.scores.tracking_error_median_m
+                << " m / " << s.scores.tracking_error_median_deg << " deg\n";
+      for (const std::string& w : r.warnings) std::cout << "  warning: " << w << "\n";
+      std::cout << "  wrote " << explore.out << "/ (summary.json, trace.jsonl, models/, masks/, overlays/, capture/)\n";
+    } else if (*render_cmd) {
       const tactex::Scene scene = tactex::loadScene(scene_path);
       printSummary(render.out, tactex::runCapture(scene, std::vector<tactex::PushAction>{}, render));
     } else if (*simulate_cmd) {

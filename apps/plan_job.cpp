@@ -10,6 +10,7 @@
 #include <tactex/planning/astar.hpp>
 #include <tactex/planning/nlopt_planner.hpp>
 #include <tactex/planning/push_geometry.hpp>
+#include <tactex/planning/scene_problem.hpp>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -20,7 +21,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 
 namespace tactex {
 
@@ -37,9 +37,6 @@ std::string PlanOptions::validate() const {
 }
 
 namespace {
-
-constexpr double kSupportMargin = 0.008;  // m: points this close to the plane are support (as perception)
-constexpr double kExclude = 0.015;        // m: scene points this close (in the plane) to the model are its own
 
 json readJson(const fs::path& path) {
   std::ifstream in(path);
@@ -164,45 +161,9 @@ PlanSummary planFromTrack(const PlanOptions& options) {
   std::vector<const RgbdFrame*> pointers;
   for (const RgbdFrame& f : frames) pointers.push_back(&f);
   const perception::Observation view = perception::observe(pointers, capture.camera(), last);
-  // The model's own points and its current candidate segment are not obstacles (or the start would
-  // be inadmissible): the connected regions of above-plane pixels that the model's projection
-  // touches (within kExclude) are left out whole.
-  std::set<std::pair<long, long>> own_cells;  // 5 mm cells of the model's projection, grown by kExclude
-  const int grow = static_cast<int>(std::ceil(kExclude / 0.005));
-  const auto cellOf = [](const Vec2& p) { return std::make_pair(std::lround(std::floor(p.x() / 0.005)), std::lround(std::floor(p.y() / 0.005))); };
-  for (const Vec2& p : own) {
-    const auto [i, j] = cellOf(p);
-    for (int di = -grow; di <= grow; ++di)
-      for (int dj = -grow; dj <= grow; ++dj) own_cells.insert({i + di, j + dj});
-  }
-  std::vector<Vec2> support;
-  const Isometry3 T_plane_camera = T_camera_plane.inverse();
-  const int width = view.width(), height = view.height();
-  cv::Mat above(height, width, CV_8U, cv::Scalar(0));
-  std::vector<Vec2> projected(view.cloud.points.size(), Vec2::Zero());
-  for (size_t k = 0; k < view.cloud.points.size(); ++k) {
-    const Eigen::Vector3f& p = view.cloud.points[k];
-    if (!view.reliable(k) || !p.allFinite()) continue;
-    const Vec3 q = T_plane_camera * p.cast<double>();
-    projected[k] = q.head<2>();
-    if (std::abs(q.z()) < 0.01) support.push_back(q.head<2>());
-    if (q.z() > kSupportMargin && q.z() < 0.5)
-      above.at<std::uint8_t>(static_cast<int>(k) / width, static_cast<int>(k) % width) = 1;
-  }
-  cv::Mat labels;
-  const int count = cv::connectedComponents(above, labels, 8, CV_32S);
-  std::vector<std::uint8_t> owned(static_cast<size_t>(count), 0);
-  for (int v = 0; v < height; ++v)
-    for (int u = 0; u < width; ++u) {
-      const int label = labels.at<int>(v, u);
-      if (label > 0 && own_cells.count(cellOf(projected[static_cast<size_t>(v * width + u)]))) owned[static_cast<size_t>(label)] = 1;
-    }
-  for (int v = 0; v < height; ++v)
-    for (int u = 0; u < width; ++u) {
-      const int label = labels.at<int>(v, u);
-      if (label > 0 && !owned[static_cast<size_t>(label)]) problem.obstacle_points.push_back(projected[static_cast<size_t>(v * width + u)]);
-    }
-  problem.table = convexHull(support);
+  planning::SceneObstacles scene_obstacles = planning::sceneObstacles(view.cloud, T_camera_plane, own);
+  problem.obstacle_points = std::move(scene_obstacles.points);
+  problem.table = std::move(scene_obstacles.support);
   if (problem.table.size() < 3) throw InputError(capture.root + ": the last state shows too little of the support plane");
   // The robot's reach: from the scene (world frame), else unlimited.
   std::string reach_source = "none given (--scene): unlimited";
@@ -216,7 +177,7 @@ PlanSummary planFromTrack(const PlanOptions& options) {
     geometry.finger_radius = scene.robot.gripper.finger_radius;
     geometry.finger_gap = scene.robot.gripper.finger_gap;
     const Isometry3 T_world_camera = capture.T_world_camera.value_or(scene.camera.T_world_camera);
-    const Vec3 base = T_plane_camera * (T_world_camera.inverse() * Vec3(scene.robot.base.x(), scene.robot.base.y(), 0.0));
+    const Vec3 base = T_camera_plane.inverse() * (T_world_camera.inverse() * Vec3(scene.robot.base.x(), scene.robot.base.y(), 0.0));
     problem.reach = {base.head<2>(), scene.robot.reach_min, scene.robot.reach_max};
     reach_source = options.scene;
   }

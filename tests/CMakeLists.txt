@@ -39,6 +39,7 @@ tactex_module_tests(solvers LIBS tactex::solvers)
 tactex_module_tests(sim LIBS tactex::sim)
 tactex_module_tests(perception LIBS tactex::perception tactex::sim)  # sim only makes test data
 tactex_module_tests(planning LIBS tactex::planning)
+tactex_module_tests(experiments LIBS tactex::experiments)
 tactex_module_tests(apps LIBS tactex::models)
 target_link_libraries(tactex_apps_tests PRIVATE nlohmann_json::nlohmann_json)
 foreach(target tactex_apps_tests tactex_apps_data_tests tactex_perception_data_tests)

@@ -140,7 +140,31 @@ InitialPushResult initialPush(const OrganizedCloud& cloud, const Plane& plane, c
     return std::abs(r.normal.dot(plane.normal)) < cos_parallel;
   });
   if (side == regions.end()) {
-    result.status = InitialPushStatus::kNoSideFace;
+    if (settings.without_face == InitialPushSettings::WithoutFace::kNone) {
+      result.status = InitialPushStatus::kNoSideFace;
+      return result;
+    }
+    // No planar side (a stone, a heap): push the largest reachable candidate where the camera sees
+    // it, at its near side, away from the camera across the plane.
+    const Candidate* target = nullptr;
+    for (const Candidate& c : candidates.candidates)
+      if (c.reachable && (!target || c.pixels.size() > target->pixels.size())) target = &c;
+    Eigen::Vector3d along = target->centroid - target->centroid.dot(plane.normal) * plane.normal;  // camera at the origin
+    if (!(along.norm() > 1e-9)) along = plane.normal.unitOrthogonal();
+    along.normalize();
+    double nearest = 0.0;
+    for (const size_t i : target->pixels)
+      nearest = std::min(nearest, (cloud.points[i].cast<double>() - target->centroid).dot(along));
+    const Eigen::Vector3d contact = target->centroid + nearest * along;
+    PushAction& a = result.action;
+    a.type = PushAction::Type::kTranslate;
+    a.contact = (T_world_cloud * contact).head<2>();
+    a.direction = (T_world_cloud.linear() * along).head<2>().normalized();
+    a.distance = settings.distance;
+    a.height = std::max(settings.height_fraction * target->height, settings.min_height);
+    result.candidate = target->id;
+    result.without_face = true;
+    result.status = InitialPushStatus::kOk;
     return result;
   }
   result.face = *side;

@@ -23,6 +23,10 @@ std::string SceneTrackerSettings::validate() const {
   if (!(max_motion > 0.0)) return "max_motion must be positive";
   if (!(max_tilt_deg > 0.0 && max_tilt_deg <= 180.0)) return "max_tilt_deg must be in (0, 180]";
   if (min_component_pixels < 1) return "min_component_pixels must be >= 1";
+  if (!(max_free_space > 0.0) || !(free_space_margin >= 0.0) || !(free_space_lateral >= 0.0) || free_space_min_points < 1)
+    return "max_free_space must be positive, free_space_margin >= 0 and free_space_min_points >= 1";
+  if (!(relocalize_max_free_space >= 0.0)) return "relocalize_max_free_space must be >= 0";
+  if (!(model_support_margin >= 0.0)) return "model_support_margin must be >= 0";
   return "";
 }
 
@@ -110,6 +114,39 @@ std::vector<T> pick(const std::vector<T>& values, const std::vector<std::uint32_
   out.reserve(pixels.size());
   for (const std::uint32_t i : pixels) out.push_back(values[i]);
   return out;
+}
+
+/// Fraction of `points_camera` that the view sees through: every pixel within `lateral` (m, at the
+/// point's depth; at least the 3 x 3 neighbours) of the one the point projects to holds a measured
+/// depth farther than the point by more than the margin, so the point cannot be there (it would hide
+/// that surface). The lateral tolerance keeps a model a few millimetres off (drift) from counting
+/// along its silhouette. Points outside the image or on unmeasured pixels are not counted.
+double freeSpaceFraction(const std::vector<Eigen::Vector3f>& points_camera, const Observation& view, const Intrinsics& K,
+                         const ChangeSetSettings& change_sets, double min_margin, double lateral) {
+  const int W = view.width(), H = view.height();
+  size_t counted = 0, through = 0;
+  for (const Eigen::Vector3f& p : points_camera) {
+    if (!(p.z() > 0.0f) || !p.allFinite()) continue;
+    const int u = static_cast<int>(std::lround(K.fx * p.x() / p.z() + K.cx));
+    const int v = static_cast<int>(std::lround(K.fy * p.y() / p.z() + K.cy));
+    const int r = std::max(1, static_cast<int>(std::lround(K.fx * lateral / p.z())));
+    if (u < 0 || v < 0 || u >= W || v >= H) continue;
+    const float margin = static_cast<float>(std::max(min_margin, change_sets.tau(p.z())));
+    bool measured = false, behind = true;
+    for (int dv = -r; dv <= r && behind; ++dv)
+      for (int du = -r; du <= r && behind; ++du) {
+        const int uu = u + du, vv = v + dv;
+        if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
+        const size_t i = static_cast<size_t>(vv) * W + uu;
+        if (!view.reliable(i)) continue;
+        measured = true;
+        behind = view.frame.depth.data[i] > p.z() + margin;
+      }
+    if (!measured) continue;
+    ++counted;
+    through += behind;
+  }
+  return counted ? static_cast<double>(through) / static_cast<double>(counted) : 0.0;
 }
 
 double seconds(std::chrono::steady_clock::time_point since) {
@@ -338,10 +375,91 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     if (report.tracking.status == TrackingStatus::kOk && report.tilt_deg > settings_.max_tilt_deg)
       report.tracking.status = TrackingStatus::kInconsistent;
   }
+  report.free_space = -1.0;
+  if (report.tracking.status == TrackingStatus::kOk && settings_.max_free_space < 1.0 &&
+      model.pointsAt(n).size() >= static_cast<size_t>(settings_.free_space_min_points)) {
+    const Eigen::Isometry3f T = (report.tracking.T_motion * model.T_camera_obj(n)).cast<float>();
+    std::vector<Eigen::Vector3f> moved_points;
+    moved_points.reserve(model.pointsAt(n).size());
+    for (const Eigen::Vector3f& p : model.pointsAt(n)) moved_points.push_back(T * p);
+    report.free_space = freeSpaceFraction(moved_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
+    if (report.free_space > settings_.max_free_space) report.tracking.status = TrackingStatus::kInconsistent;
+  }
+  // Recovery: the whole model registered to the new view, from the failed estimate, identity and
+  // the estimate turned by a quarter and a half about the support's normal (a box's symmetric
+  // flips match its change sets); the hypothesis the view contradicts least is kept when it
+  // passes the free-space test.
+  const bool failed = report.tracking.status == TrackingStatus::kInconsistent || report.tracking.status == TrackingStatus::kNotConverged;
+  if (failed && settings_.relocalize && model.segmentStart() <= n &&
+      model.size() >= static_cast<size_t>(settings_.free_space_min_points)) {
+    const Eigen::Isometry3f T_n = model.T_camera_obj(n).cast<float>();
+    std::vector<Eigen::Vector3f> points, normals;
+    for (size_t i = 0; i < model.size(); ++i) {
+      points.push_back(T_n * model.points()[i]);
+      normals.push_back(T_n.linear() * model.normals()[i]);
+    }
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3f& p : points) centroid += p.cast<double>();
+    centroid /= static_cast<double>(points.size());
+    const Eigen::Vector3d up = plane_.status == PlaneFitStatus::kOk ? plane_.plane.normal : Eigen::Vector3d::UnitZ();
+    // Where the object now shows itself: the centroid of C+ (plus the model's height above it).
+    Eigen::Vector3d appeared = Eigen::Vector3d::Zero();
+    size_t count = 0;
+    for (const std::uint32_t i : plus)
+      if (Q.cloud.points[i].allFinite()) appeared += Q.cloud.points[i].cast<double>(), ++count;
+    std::vector<Isometry3> hypotheses;
+    const auto turned = [&](const Isometry3& T, double angle, const Eigen::Vector3d& to) {
+      Isometry3 turn = Isometry3::Identity();  // about the support normal through the moved centroid, then shifted
+      const Eigen::Vector3d at = T * centroid;
+      turn.linear() = Eigen::AngleAxisd(angle, up).toRotationMatrix();
+      turn.translation() = at - turn.linear() * at + (to - at) - (to - at).dot(up) * up;
+      return turn * T;
+    };
+    hypotheses.push_back(report.tracking.T_motion);
+    hypotheses.push_back(Isometry3::Identity());
+    for (const double quarter : {0.5, -0.5, 1.0}) hypotheses.push_back(turned(report.tracking.T_motion, quarter * M_PI, report.tracking.T_motion * centroid));
+    if (count > 0) {  // every 30 degrees about the support's normal, moved onto C+
+      appeared /= static_cast<double>(count);
+      for (int k = 0; k < 12; ++k) hypotheses.push_back(turned(Isometry3::Identity(), k * M_PI / 6.0, appeared));
+    }
+    double best = settings_.relocalize_max_free_space;
+    for (const Isometry3& h : hypotheses) {
+      bool ok = false;
+      const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, settings_.tracking, support_normal, ok);
+      if (!ok) continue;
+      std::vector<Eigen::Vector3f> candidate_points;
+      const Eigen::Isometry3f T = r.T_target_source.cast<float>();
+      for (const Eigen::Vector3f& p : points) candidate_points.push_back(T * p);
+      const double fs = freeSpaceFraction(candidate_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
+      const double tilt = std::acos(std::clamp((r.T_target_source.linear() * up).dot(up), -1.0, 1.0)) * 180.0 / M_PI;
+      if (fs <= best && tilt <= settings_.max_tilt_deg) {
+        best = fs;
+        report.tracking.T_motion = r.T_target_source;
+        report.tracking.status = TrackingStatus::kOk;
+        report.tracking.fitness = r.fitness;
+        report.tracking.inlier_rmse = r.inlier_rmse;
+        report.free_space = fs;
+        report.tilt_deg = tilt;
+        report.relocalized = true;
+      }
+    }
+  }
   report.seconds_tracking = seconds(t);
 
-  // 5. The model (thesis Eq. 3.2); every other model stood still.
+  // 5. The model (thesis Eq. 3.2); every other model stood still. Change-set points on the support
+  // (within model_support_margin: mixed pixels and noise at the object's foot) are the table.
   t = std::chrono::steady_clock::now();
+  if (settings_.model_support_margin > 0.0 && plane_.status == PlaneFitStatus::kOk) {
+    const Eigen::Vector3f normal = plane_.plane.normal.cast<float>();
+    const float d = static_cast<float>(plane_.plane.d), margin = static_cast<float>(settings_.model_support_margin);
+    const auto above = [&](std::vector<std::uint32_t>& pixels, const Observation& view) {
+      pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
+                                  [&](std::uint32_t i) { return !(normal.dot(view.cloud.points[i]) + d > margin); }),
+                   pixels.end());
+    };
+    above(minus, P);
+    above(plus, Q);
+  }
   ModelTransition transition;
   transition.from_state = n;
   transition.T_motion = report.tracking.T_motion;

@@ -162,6 +162,29 @@ bool converged(const solvers::IcpResult& r, const TrackingSettings& s) {
 
 }  // namespace
 
+solvers::IcpResult alignToView(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
+                               const Observation& view, const std::vector<std::uint8_t>& use, const Isometry3& T_initial,
+                               const TrackingSettings& settings, const Eigen::Vector3d& support_normal, bool& ok) {
+  if (const std::string problem = settings.validate(); !problem.empty())
+    throw std::invalid_argument("TrackingSettings: " + problem);
+  if (normals.size() != points.size()) throw std::invalid_argument("alignToView: one normal per point");
+  Source source;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) continue;
+    source.points.push_back(points[i]);
+    source.normals.push_back(normals[i]);
+    source.centroid += points[i].cast<double>();
+  }
+  ok = false;
+  if (source.points.size() < static_cast<size_t>(settings.min_points)) return {};
+  source.centroid /= static_cast<double>(source.points.size());
+  int iterations = 0;
+  solvers::IcpResult r = match(source, view, use, T_initial, settings, support_normal, iterations);
+  r.iterations = iterations;
+  ok = converged(r, settings);
+  return r;
+}
+
 TrackingResult trackMotion(const Observation& P, const Observation& Q, const std::vector<std::uint32_t>& minus,
                            const std::vector<std::uint32_t>& plus, const Isometry3& T_initial,
                            const std::vector<std::uint8_t>& use_P, const std::vector<std::uint8_t>& use_Q,

@@ -9,7 +9,9 @@ Usage: /usr/bin/python3 tests/schemas/validate_examples.py <source_dir> <path-to
 3. `tactex render` writes a capture whose capture.yaml is valid against
    schemas/tactex-capture-1.schema.json, and hand-made bad capture documents are rejected;
 4. every tests/fixtures/actions/good/*.yaml is valid against schemas/tactex-actions-1.schema.json
-   (and there is at least one), every tests/fixtures/actions/schema_bad/*.yaml is rejected.
+   (and there is at least one), every tests/fixtures/actions/schema_bad/*.yaml is rejected;
+5. `tactex explore` on tests/fixtures/scenes/good/one_box.yaml writes a summary.json valid against
+   schemas/summary.schema.json, and hand-broken copies of it are rejected.
 
 Prints one line per check and a final line "schemas: N passed, M failed"; exits non-zero on any
 failure. Needs Debian's python3-jsonschema and python3-yaml (hence /usr/bin/python3).
@@ -238,6 +240,46 @@ def check_captures(source, tactex, results):
             results.ok(f"capture (bad: {name})", "rejected as expected (" + error + ")")
 
 
+def check_summary(source, tactex, results):
+    validator = load_schema(os.path.join(source, "schemas", "summary.schema.json"), results)
+    if validator is None:
+        return
+    scene = os.path.join(source, "tests", "fixtures", "scenes", "good", "one_box.yaml")
+    with tempfile.TemporaryDirectory(prefix="tactex-schemas-") as tmp:
+        out = os.path.join(tmp, "run")
+        command = [tactex, "explore", "--scene", scene, "--out", out, "--no-pictures"]
+        try:
+            run = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                 timeout=RENDER_TIMEOUT_S)
+        except (OSError, subprocess.TimeoutExpired) as e:
+            results.fail("tactex explore", "cannot run " + " ".join(command) + ": " + one_line(e))
+            return
+        if run.returncode != 0:
+            results.fail("tactex explore", f"exit status {run.returncode}: " + one_line((run.stderr or run.stdout)[-400:]))
+            return
+        with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+            summary = json.load(f)
+    error = first_error(validator, summary)
+    if error is None:
+        results.ok("summary.json (tactex explore, one box)", "valid")
+    else:
+        results.fail("summary.json (tactex explore, one box)", "rejected by the schema: " + error)
+    if not summary.get("objects") or not summary["objects"][0].get("steps"):
+        results.fail("summary.json (tactex explore, one box)", "no object or no steps to break")
+        return
+    broken = []
+    d = copy.deepcopy(summary); del d["time_split_s"]; broken.append(("no time_split_s", d))
+    d = copy.deepcopy(summary); d["objects"][0]["stop_reason"] = "bored"; broken.append(("unknown stop_reason", d))
+    d = copy.deepcopy(summary); d["objects"][0]["steps"][0]["planned"] = {"dx_m": 0.0}; broken.append(("partial motion", d))
+    d = copy.deepcopy(summary); d["objects"][0]["movable"] = "yes"; broken.append(("movable not boolean", d))
+    for name, document in broken:
+        error = first_error(validator, document)
+        if error is None:
+            results.fail(f"summary.json (bad: {name})", "accepted by the schema, expected rejected")
+        else:
+            results.ok(f"summary.json (bad: {name})", "rejected as expected (" + error + ")")
+
+
 def main(argv):
     if len(argv) != 3:
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
@@ -247,6 +289,7 @@ def main(argv):
     check_scenes(source, results)
     check_captures(source, tactex, results)
     check_actions(source, results)
+    check_summary(source, tactex, results)
     print(f"schemas: {results.passed} passed, {results.failed} failed")
     return 0 if results.failed == 0 else 1
 

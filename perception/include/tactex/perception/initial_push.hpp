@@ -41,6 +41,11 @@ struct InitialPushSettings {
   double distance = 0.05;          // m, length of the push
   double height_fraction = 0.4;    // of the candidate's height: push below its centre of mass
   double min_height = 0.01;        // m: the fingers push at least this high above the plane
+  enum class WithoutFace { kNone, kNearSide };
+  WithoutFace without_face = WithoutFace::kNearSide;  // no side face (a stone): kNearSide pushes the
+                                   // largest candidate at the side nearest the camera, away from it
+                                   // across the plane (beyond the thesis, which needs a face); kNone
+                                   // reports kNoSideFace
   std::string validate() const;
 };
 
@@ -51,6 +56,7 @@ struct InitialPushResult {
   InitialPushStatus status = InitialPushStatus::kNoReachableCandidate;
   PushAction action;               // a translate action in the world frame (see T_world_cloud)
   std::string candidate;           // id of the candidate pushed
+  bool without_face = false;       // pushed at its near side: no side face was found (see WithoutFace)
   Region face;                     // the face pushed, cloud frame
   size_t regions_considered = 0;
 };

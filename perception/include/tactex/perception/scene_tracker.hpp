@@ -36,6 +36,20 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   bool initial_from_previous = false;  // start ICP from the object's previous motion, then identity (else identity only)
   double max_tilt_deg = 30.0;  // deg: a motion that tilts the plane's normal more than this is inconsistent
                                // with an object pushed on its support (a box's 90 / 120 deg symmetric flip)
+  double max_free_space = 0.1;    // a motion that puts more than this fraction of the model's points where
+                                  // the new view sees through them (observed depth farther by
+                                  // free_space_margin at every pixel within free_space_lateral) is
+                                  // inconsistent: a box turned by a quarter too much matches its change
+                                  // sets but not the view; >= 1 off
+  double free_space_margin = 0.01;  // m, at least; tau(z) of the change sets when larger
+  double free_space_lateral = 0.006;  // m: a model this far off (drift) does not count along its silhouette
+  int free_space_min_points = 100;  // models with fewer points are not tested
+  double model_support_margin = 0.004;  // m: change-set points this close to the plane are not added to the
+                                       // model (the table at the object's foot: mixed pixels, noise); 0 off
+  bool relocalize = true;  // an inconsistent or unconverged motion is recovered, when it can be, by
+                           // registering the whole model to the new view (see SceneTracker::step) ...
+  double relocalize_max_free_space = 0.03;  // ... accepted when the view sees through at most this
+                                            // fraction of the model
   std::string validate() const;
 };
 
@@ -55,6 +69,8 @@ struct StepReport {
   int enlarged_with = -1;             // state whose view enlarged the change sets, -1 if none
   TrackingResult tracking;
   double tilt_deg = 0.0;              // angle by which the motion turns the support's normal
+  double free_space = 0.0;            // fraction of the moved model's points the new view sees through (-1: not tested)
+  bool relocalized = false;           // the motion came from registering the whole model (recovery)
   double seconds_change_sets = 0.0, seconds_tracking = 0.0, seconds_model = 0.0, seconds_total = 0.0;
 };
 

@@ -1,0 +1,483 @@
+#include <tactex/experiments/explorer.hpp>
+#include <tactex/models/capture_replay.hpp>
+#include <tactex/models/error.hpp>
+#include <tactex/models/footprint.hpp>
+#include <tactex/planning/collision.hpp>
+#include <tactex/planning/push_geometry.hpp>
+#include <tactex/planning/scene_problem.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace tactex::experiments {
+
+const char* toString(StopReason reason) {
+  switch (reason) {
+    case StopReason::kRotation: return "rotation";
+    case StopReason::kNoGrowth: return "no_growth";
+    case StopReason::kBudget: return "budget";
+    case StopReason::kStuck: return "stuck";
+    case StopReason::kNoPlan: return "no_plan";
+    case StopReason::kNotMovable: return "not_movable";
+    case StopReason::kNotPushable: return "not_pushable";
+    case StopReason::kManipulatorFailed: return "manipulator_failed";
+  }
+  return "?";
+}
+
+const char* toString(ExploreStatus status) {
+  switch (status) {
+    case ExploreStatus::kOk: return "ok";
+    case ExploreStatus::kNoPlane: return "no_plane";
+    case ExploreStatus::kNoCandidates: return "no_candidates";
+  }
+  return "?";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+constexpr double kDepthScale = 0.001;  // m per unit: what the run's capture stores (CaptureWriter's default)
+
+/// A push planned in the plane frame, in the world frame. The plane frame's x is the world's x
+/// projected on the perceived support, so the two differ by the plane's small tilt only.
+PushAction toWorld(PushAction a, const Isometry3& T_world_plane) {
+  const auto point = [&](const Vec2& p) { return Vec2((T_world_plane * Vec3(p.x(), p.y(), 0.0)).head<2>()); };
+  const auto vector = [&](const Vec2& v) { return Vec2((T_world_plane.linear() * Vec3(v.x(), v.y(), 0.0)).head<2>()); };
+  const Vec2 x_axis = vector(Vec2::UnitX());
+  const double yaw = std::atan2(x_axis.y(), x_axis.x());
+  a.contact = point(a.contact);
+  a.direction = vector(a.direction).normalized();
+  a.center = point(a.center);
+  for (GripperWaypoint& w : a.waypoints) {
+    const Vec2 p = point(Vec2(w.x, w.y));
+    w = {p.x(), p.y(), w.yaw + yaw};
+  }
+  return a;
+}
+
+/// A camera-frame motion as a planar motion of world point `c` (the footprint's centre).
+PlanarMotion planarMotion(const Isometry3& T_motion_camera, const Isometry3& T_world_camera, const Vec3& c) {
+  const Isometry3 T = T_world_camera * T_motion_camera * T_world_camera.inverse();
+  const Vec3 moved = T * c - c;
+  return {moved.x(), moved.y(), std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
+}
+
+std::vector<Eigen::Vector3f> posed(const perception::ObjectModel& m, int state) {
+  const Eigen::Isometry3f T = m.T_camera_obj(state).cast<float>();
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(m.pointsAt(state).size());
+  for (const Eigen::Vector3f& p : m.pointsAt(state)) out.push_back(T * p);
+  return out;
+}
+
+class Explorer {
+ public:
+  Explorer(Sensor& sensor, Manipulator& manipulator, const ExploreSettings& settings, const ExploreRecorder& recorder)
+      : sensor_(sensor), manipulator_(manipulator), settings_(settings), recorder_(recorder), camera_(sensor.camera()),
+        robot_(manipulator.robot()), tracker_(std::make_shared<perception::SceneTracker>(camera_, settings.trackerSettings())) {
+    geometry_ = settings.planning.push;
+    geometry_.finger_radius = robot_.gripper.finger_radius;
+    geometry_.finger_gap = robot_.gripper.finger_gap;
+    planner_ = planning::makePlanner(settings.planning.planner);
+    result_.T_world_camera = camera_.T_world_camera;
+  }
+
+  ExploreResult run() {
+    const auto t0 = Clock::now();
+    const perception::PlaneFitResult& plane = tracker_->start(senseState(0));
+    result_.tracker = tracker_;
+    if (plane.status != perception::PlaneFitStatus::kOk) {
+      result_.status = ExploreStatus::kNoPlane;
+      return finish(t0);
+    }
+    // The plane in the world frame: n_w = R_wc n_c, d_w = d_c - n_w . t_wc.
+    const Isometry3& T_wc = camera_.T_world_camera;
+    const Vec3 n_world = T_wc.linear() * plane.plane.normal;
+    const double d_world = plane.plane.d - n_world.dot(T_wc.translation());
+    result_.T_world_plane = planning::planeFrame(n_world, d_world, Vec3::UnitX());
+    T_camera_plane_ = T_wc.inverse() * result_.T_world_plane;
+
+    perception::CandidateResult first = tracker_->candidates();
+    perception::markReachable(first, T_wc, robot_);
+    for (const perception::Candidate& c : first.candidates)
+      if (!c.reachable) result_.unreachable.push_back(c.id);
+    if (first.candidates.empty()) result_.status = ExploreStatus::kNoCandidates;
+
+    while (static_cast<int>(result_.objects.size()) < settings_.explore.max_objects) {
+      perception::CandidateResult candidates = currentCandidates();
+      const int next = nearestUnknown(candidates);
+      if (next < 0) break;
+      exploreCandidate(candidates, next);
+    }
+    return finish(t0);
+  }
+
+ private:
+  ExploreResult finish(Clock::time_point t0) {
+    result_.wall_seconds = since(t0);
+    return std::move(result_);
+  }
+
+  int state() const { return static_cast<int>(tracker_->observations().size()) - 1; }
+
+  perception::Observation senseState(int state) {
+    auto t = Clock::now();
+    std::vector<RgbdFrame> frames = sensor_.sense(settings_.explore.frames);
+    for (RgbdFrame& f : frames) quantizeDepth(f, kDepthScale);  // as the run's capture stores it
+    if (recorder_.sensed) recorder_.sensed(state, frames);
+    for (RgbdFrame& f : frames) {  // ground truth is for the record only
+      f.instance = {};
+      f.depth_ground_truth = {};
+    }
+    result_.seconds.sensing += since(t);
+    t = Clock::now();
+    std::vector<const RgbdFrame*> pointers;
+    for (const RgbdFrame& f : frames) pointers.push_back(&f);
+    perception::Observation o = perception::observe(pointers, camera_, state, settings_.filter);
+    result_.seconds.perception += since(t);
+    return o;
+  }
+
+  /// The candidates of the current view, reachability marked.
+  perception::CandidateResult currentCandidates() const {
+    const perception::Observation& view = tracker_->observations().back();
+    perception::CandidateResult c = perception::findCandidates(view.cloud, tracker_->plane().plane,
+                                                               settings_.perception.candidates, nullptr, &tracker_->plane().inliers);
+    perception::markReachable(c, camera_.T_world_camera, robot_);
+    return c;
+  }
+
+  /// The reachable candidate nearest the robot's base that is neither a known model (on its
+  /// projected mask) nor one that could not be pushed; -1 when none is left.
+  int nearestUnknown(const perception::CandidateResult& candidates) const {
+    const int s = state();
+    const perception::Observation& view = tracker_->observations().back();
+    Image<std::uint8_t> known(view.width(), view.height(), 0);
+    for (const perception::ObjectModel& m : tracker_->models()) {
+      if (m.size() == 0 || !m.knowsState(s)) continue;
+      const Image<std::uint8_t> mask = tracker_->projectedMask(m, s).mask;
+      for (size_t i = 0; i < known.size(); ++i) known.data[i] |= mask.data[i];
+    }
+    int best = -1;
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < candidates.candidates.size(); ++k) {
+      const perception::Candidate& c = candidates.candidates[k];
+      if (!c.reachable) continue;
+      size_t on = 0;
+      for (const size_t i : c.pixels) on += known.data[i] != 0;
+      if (static_cast<double>(on) > settings_.explore.known_overlap * static_cast<double>(c.pixels.size())) continue;
+      bool tried = false;
+      for (const Vec3& t : tried_) tried = tried || (t - c.centroid).norm() < settings_.explore.tried_distance;
+      if (tried) continue;
+      const Vec3 p = camera_.T_world_camera * c.centroid;
+      const double d = (p.head<2>() - robot_.base).norm();
+      if (d < best_distance) best_distance = d, best = static_cast<int>(k);
+    }
+    return best;
+  }
+
+  /// Executes `action`, senses the next state and updates the tracker; fills the step. False when
+  /// the push was not executed (refused or failed: then no state was added).
+  bool pushAndSense(ExploreStep& step, const std::optional<Eigen::Vector3d>& pushed_camera) {
+    step.from_state = state();
+    auto t = Clock::now();
+    ExecutionReport report;
+    try {
+      report = manipulator_.execute(step.action);
+    } catch (const CannotContinue&) {
+      throw;
+    } catch (const InputError& e) {
+      step.physics_seconds = since(t);
+      step.status = std::string("refused: ") + e.what();
+      return false;
+    } catch (const std::runtime_error& e) {
+      step.physics_seconds = since(t);
+      step.status = std::string("failed: ") + e.what();
+      failed_ = true;
+      return false;
+    }
+    step.physics_seconds = since(t);
+    result_.seconds.physics += step.physics_seconds;
+    step.executed = true;
+    step.status = toString(report.status);
+    step.action.executed = true;
+    step.action.status = report.status;
+    step.action.gripper_path = report.gripper_path;
+    if (recorder_.pushed) recorder_.pushed(step.from_state, step.action);
+    const double sensing_before = result_.seconds.sensing, perception_before = result_.seconds.perception;
+    perception::Observation next = senseState(step.from_state + 1);
+    t = Clock::now();
+    step.report = tracker_->step(std::move(next), pushed_camera);
+    result_.seconds.perception += since(t);
+    step.sensing_seconds = result_.seconds.sensing - sensing_before;
+    step.perception_seconds = result_.seconds.perception - perception_before;
+    step.moved_model = step.report.outcome == perception::StepOutcome::kMoved ? step.report.model : "";
+    step.tracked = !step.moved_model.empty() && step.report.tracking.status == perception::TrackingStatus::kOk;
+    return true;
+  }
+
+  const perception::ObjectModel* model(const std::string& id) const {
+    for (const perception::ObjectModel& m : tracker_->models())
+      if (m.id() == id) return &m;
+    return nullptr;
+  }
+
+  /// The planning problem of model `id` where it stands now (plane frame); footprint status not
+  /// ok when its points give none.
+  planning::PlanningProblem problemNow(const std::string& id, double& top) const {
+    const int s = state();
+    const perception::ObjectModel& m = *model(id);
+    const std::vector<Eigen::Vector3f> points = posed(m, s);
+    planning::PlanningProblem p;
+    const std::vector<Vec2> own = planning::projectToPlane(points, T_camera_plane_);
+    p.object = planning::computeFootprint(own, settings_.planning.footprint);
+    const Isometry3 T_plane_camera = T_camera_plane_.inverse();
+    top = 0.0;
+    for (const Eigen::Vector3f& q : points) top = std::max(top, (T_plane_camera * q.cast<double>()).z());
+    planning::SceneObstacles scene =
+        planning::sceneObstacles(tracker_->observations().back().cloud, T_camera_plane_, own, settings_.planning.obstacles);
+    p.obstacle_points = std::move(scene.points);
+    p.table = std::move(scene.support);
+    for (const perception::ObjectModel& other : tracker_->models()) {
+      if (other.id() == id || other.size() == 0 || !other.knowsState(s)) continue;
+      const Polygon2 hull = convexHull(planning::projectToPlane(posed(other, s), T_camera_plane_));
+      if (hull.size() >= 3) p.obstacle_polygons.push_back(hull);
+    }
+    const Vec3 base = T_camera_plane_.inverse() * (camera_.T_world_camera.inverse() * Vec3(robot_.base.x(), robot_.base.y(), 0.0));
+    p.reach = {base.head<2>(), robot_.reach_min, robot_.reach_max};
+    return p;
+  }
+
+  Vec2 worldPoint(const Vec2& plane_xy) const {
+    return (result_.T_world_plane * Vec3(plane_xy.x(), plane_xy.y(), 0.0)).head<2>();
+  }
+
+  /// After an executed step aimed at object `o`: its bookkeeping. True when the push moved it and
+  /// was tracked (progress).
+  bool account(ExploredObject& o, ExploreStep& step) {
+    ++o.pushes;
+    if (!step.moved_model.empty() && step.moved_model != o.id)
+      result_.warnings.push_back("the push after state " + std::to_string(step.from_state) + " aimed at " + o.id + " moved " +
+                                 step.moved_model);
+    const perception::ObjectModel* m = model(o.id);
+    o.model_sizes.push_back(m ? m->size() : 0);
+    if (step.moved_model != o.id || !step.tracked) return false;
+    const Vec3 c(step.footprint_centre.x(), step.footprint_centre.y(), result_.T_world_plane.translation().z());
+    step.perceived = planarMotion(step.report.tracking.T_motion, camera_.T_world_camera, c);
+    o.rotation_deg += std::abs(step.perceived.dtheta) * 180.0 / M_PI;
+    return true;
+  }
+
+  std::optional<StopReason> stopRule(const ExploredObject& o) const {
+    const ExploreLoopSettings& e = settings_.explore;
+    if (e.stop_rotation_deg > 0.0 && o.rotation_deg >= e.stop_rotation_deg) return StopReason::kRotation;
+    const size_t n = o.model_sizes.size(), w = static_cast<size_t>(e.growth_window);
+    if (w > 0 && n > w && static_cast<double>(o.model_sizes[n - 1]) <= (1.0 + e.min_growth) * static_cast<double>(o.model_sizes[n - 1 - w]))
+      return StopReason::kNoGrowth;
+    if (o.pushes >= e.max_pushes) return StopReason::kBudget;
+    return std::nullopt;
+  }
+
+  void exploreCandidate(const perception::CandidateResult& candidates, int index) {
+    ExploredObject o;
+    const perception::Candidate& c = candidates.candidates[static_cast<size_t>(index)];
+    o.candidate = c.id;
+    const int object_index = static_cast<int>(result_.objects.size());
+
+    // The initial push (thesis Sec. 4.2): only this candidate may be chosen.
+    perception::CandidateResult only = candidates;
+    for (size_t k = 0; k < only.candidates.size(); ++k) only.candidates[k].reachable = static_cast<int>(k) == index;
+    const perception::InitialPushResult initial =
+        perception::initialPush(tracker_->observations().back().cloud, tracker_->plane().plane, only, camera_.T_world_camera,
+                                settings_.perception.initial_push);
+    ExploreStep step;
+    step.object = object_index;
+    step.kind = "initial";
+    if (initial.status != perception::InitialPushStatus::kOk) {
+      step.from_state = state();
+      step.status = std::string("not pushed: ") + perception::toString(initial.status);
+      tried_.push_back(c.centroid);
+      o.movable = false;
+      o.stop_reason = StopReason::kNotPushable;
+      return addObject(std::move(o), std::move(step));
+    }
+    step.action = initial.action;
+    step.has_action = true;
+    step.planned = {initial.action.direction.x() * initial.action.distance, initial.action.direction.y() * initial.action.distance, 0.0};
+    step.footprint_centre = (camera_.T_world_camera * c.centroid).head<2>();
+    const Eigen::Vector3d pushed_camera =
+        camera_.T_world_camera.inverse() * Vec3(initial.action.contact.x(), initial.action.contact.y(), initial.action.height);
+    if (!pushAndSense(step, pushed_camera)) {
+      tried_.push_back(c.centroid);
+      o.movable = false;
+      o.stop_reason = failed_ ? StopReason::kManipulatorFailed : StopReason::kNotPushable;
+      failed_ = false;
+      return addObject(std::move(o), std::move(step));
+    }
+    o.id = step.report.model;
+    o.first_state = state();
+    if (step.report.outcome == perception::StepOutcome::kNothingMoved) {
+      ++o.pushes;
+      o.movable = false;
+      o.stop_reason = StopReason::kNotMovable;
+      if (o.id.empty()) tried_.push_back(c.centroid);  // no model was made of it: remember where it stands
+      return addObject(std::move(o), std::move(step));
+    }
+    account(o, step);
+    result_.objects.push_back(o);
+    record(std::move(step));
+
+    // Plan -> translate -> sense -> update -> rotate -> sense -> update, until a rule ends it.
+    int stuck = 0;
+    std::optional<StopReason> stop;
+    while (!(stop = stopRule(result_.objects[static_cast<size_t>(object_index)]))) {
+      ExploredObject& me = result_.objects[static_cast<size_t>(object_index)];
+      const Progress progress = planAndPush(me, object_index);
+      if (failed_) {
+        stop = StopReason::kManipulatorFailed;
+        failed_ = false;
+        break;
+      }
+      if (progress == Progress::kNoPlan) {  // no plan now is no plan next time: nothing changed in between
+        stop = StopReason::kNoPlan;
+        break;
+      }
+      stuck = progress == Progress::kMoved ? 0 : stuck + 1;
+      if (stuck >= settings_.explore.max_stuck_pushes) {
+        stop = StopReason::kStuck;
+        break;
+      }
+    }
+    ExploredObject& me = result_.objects[static_cast<size_t>(object_index)];
+    me.stop_reason = *stop;
+    if (const perception::ObjectModel* m = model(me.id)) me.movable = m->movable;
+  }
+
+  void addObject(ExploredObject o, ExploreStep step) {
+    result_.objects.push_back(std::move(o));
+    record(std::move(step));
+  }
+
+  void record(ExploreStep step) {
+    result_.objects[static_cast<size_t>(step.object)].steps.push_back(static_cast<int>(result_.steps.size()));
+    result_.steps.push_back(std::move(step));
+  }
+
+  enum class Progress { kMoved, kNotMoved, kNoPlan };
+
+  /// One plan and its two pushes: kMoved when at least one of them moved the object and was tracked.
+  Progress planAndPush(ExploredObject& object, int object_index) {
+    const auto t = Clock::now();
+    double top = 0.0;
+    const planning::PlanningProblem problem = problemNow(object.id, top);
+    ExploreStep translate;
+    translate.object = object_index;
+    translate.kind = "translate";
+    translate.from_state = state();
+    translate.footprint_centre = worldPoint(problem.object.centre);
+    planning::PlanResult plan;
+    if (problem.object.status != planning::FootprintStatus::kOk) {
+      translate.plan_status = std::string("footprint ") + planning::toString(problem.object.status);
+    } else if (const std::string bad = problem.validate(); !bad.empty()) {
+      translate.plan_status = "problem: " + bad;
+    } else {
+      const planning::PotentialField field(problem, settings_.planning.planner);
+      const planning::SceneCollision collision(problem);
+      plan = planner_->plan(field, collision);
+      translate.plan_status = planning::toString(plan.status);
+      translate.plan_seconds = since(t);
+      result_.seconds.planning += since(t);
+      geometry_.height = std::clamp(settings_.planning.height_fraction * top, settings_.planning.min_height,
+                                    settings_.planning.max_height);
+      if (plan.status == planning::PlanStatus::kOk) {
+        const Vec2 translation(plan.goal.x - plan.start.x, plan.goal.y - plan.start.y);
+        const planning::TranslationalPush push = planning::translationalPush(problem.object, translation, geometry_);
+        if (!push.ok) {
+          translate.status = "not pushed: " + push.why;
+        } else if (planning::gripperClearance(push.action, geometry_, collision) < 0.0) {
+          translate.status = "not pushed: the fingers' path meets another object";
+        } else {
+          translate.action = toWorld(push.action, result_.T_world_plane);
+          translate.has_action = true;
+          const Vec2 d = (result_.T_world_plane.linear() * Vec3(translation.x(), translation.y(), 0.0)).head<2>();
+          translate.planned = {d.x(), d.y(), 0.0};
+        }
+      }
+    }
+    if (translate.plan_seconds == 0.0) {
+      translate.plan_seconds = since(t);
+      result_.seconds.planning += translate.plan_seconds;
+    }
+    bool progress = false;
+    const bool translated = translate.status.empty() && plan.status == planning::PlanStatus::kOk &&
+                            pushAndSense(translate, std::nullopt);
+    if (translated) progress = account(object, translate);
+    if (translate.status.empty()) translate.status = "not pushed: no plan";
+    const std::string plan_status = translate.plan_status;
+    record(std::move(translate));
+    if (plan.status != planning::PlanStatus::kOk) return Progress::kNoPlan;
+    if (failed_) return Progress::kNotMoved;
+    ExploredObject& me = result_.objects[static_cast<size_t>(object_index)];
+    if (stopRule(me)) return progress ? Progress::kMoved : Progress::kNotMoved;
+
+    // The rotation, planned on the footprint where the object now stands.
+    const auto t2 = Clock::now();
+    const planning::PlanningProblem here = problemNow(me.id, top);
+    ExploreStep rotate;
+    rotate.object = object_index;
+    rotate.kind = "rotate";
+    rotate.from_state = state();
+    rotate.plan_status = plan_status;
+    if (here.object.status != planning::FootprintStatus::kOk) {
+      rotate.status = std::string("not pushed: footprint ") + planning::toString(here.object.status);
+    } else if (here.object.near_circular) {
+      rotate.status = "not pushed: near-circular footprint";  // thesis Sec. 5.2.3
+    } else {
+      rotate.footprint_centre = worldPoint(here.object.centre);
+      const planning::RotationalPush push = planning::rotationalPush(here.object, plan.goal.theta, geometry_);
+      if (!push.ok) {
+        rotate.status = "not pushed: " + push.why;
+      } else if (planning::gripperClearance(push.action, geometry_, planning::SceneCollision(here)) < 0.0) {
+        rotate.status = "not pushed: the fingers' path meets another object";
+      } else {
+        rotate.action = toWorld(push.action, result_.T_world_plane);
+        rotate.has_action = true;
+        rotate.planned = {0.0, 0.0, plan.goal.theta};
+      }
+    }
+    rotate.plan_seconds = since(t2);
+    result_.seconds.planning += rotate.plan_seconds;
+    if (rotate.status.empty() && pushAndSense(rotate, std::nullopt))
+      progress = account(result_.objects[static_cast<size_t>(object_index)], rotate) || progress;
+    record(std::move(rotate));
+    return progress ? Progress::kMoved : Progress::kNotMoved;
+  }
+
+  Sensor& sensor_;
+  Manipulator& manipulator_;
+  const ExploreSettings& settings_;
+  const ExploreRecorder& recorder_;
+  PinholeCamera camera_;
+  RobotSpec robot_;
+  std::shared_ptr<perception::SceneTracker> tracker_;
+  planning::PushGeometrySettings geometry_;
+  std::unique_ptr<planning::PushPlanner> planner_;
+  Isometry3 T_camera_plane_ = Isometry3::Identity();
+  std::vector<Vec3> tried_;  // camera-frame centroids of candidates that could not be pushed
+  bool failed_ = false;      // the last push failed in the arm (or simulation)
+  ExploreResult result_;
+};
+
+}  // namespace
+
+ExploreResult explore(Sensor& sensor, Manipulator& manipulator, const ExploreSettings& settings, const ExploreRecorder& recorder) {
+  if (const std::string problem = settings.validate(); !problem.empty()) throw std::invalid_argument("ExploreSettings: " + problem);
+  return Explorer(sensor, manipulator, settings, recorder).run();
+}
+
+}  // namespace tactex::experiments

@@ -1,0 +1,136 @@
+// `tactex explore` end to end on tiny simulated scenes: the summary's numbers against bounds, a
+// fixed object, a candidate out of reach, bad configurations, and a replay of the run's capture
+// through the sensor interface giving the same models.
+
+#include "run_tactex.hpp"
+
+#include <tactex_test/fixtures.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace tactex {
+namespace {
+
+const char* kHeader = R"(format: tactex-scene/1
+table: {size: [1.2, 0.8]}
+camera: {width: 640, height: 480, fx: 570.3, fy: 570.3, cx: 319.5, cy: 239.5,
+         position: [0.0, -0.9, 0.9], look_at: [0.0, 0.0, 0.0]}
+robot: {base: [0.0, -0.55], reach_min: 0.25, reach_max: 0.85}
+objects:
+)";
+
+/// Runs explore on `objects` (the scene's YAML list) in a scratch folder; returns the summary.
+json explore(const std::string& name, const std::string& objects, const std::string& extra = "") {
+  const fs::path dir = test::scratchFolder("explore_" + name);
+  const fs::path scene = dir / "scene.yaml";
+  test::writeText(scene.string(), std::string(kHeader) + objects);
+  const CommandResult run = tactex("explore --scene " + scene.string() + " --out " + (dir / "run").string() + " " + extra);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream in(dir / "run" / "summary.json");
+  if (!in) return json();
+  return json::parse(in);
+}
+
+const json* objectOf(const json& summary, const std::string& true_id) {
+  for (const json& o : summary["objects"])
+    if (o.value("true_id", "") == true_id) return &o;
+  return nullptr;
+}
+
+TEST(Explore, ATinySceneIsExploredEndToEnd) {
+  const fs::path one_box = test::sourcePath("tests/fixtures/scenes/good/one_box.yaml");
+  const fs::path out = fs::path(test::scratchFolder("explore_one_box")) / "run";
+  const CommandResult run = tactex("explore --scene " + one_box.string() + " --out " + out.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* f : {"summary.json", "trace.jsonl", "capture/capture.yaml", "overlays/segmentation_state000.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream in(out / "summary.json");
+  const json s = json::parse(in);
+  EXPECT_EQ(s["status"], "ok");
+  EXPECT_LT(s["table_plane"]["angle_error_deg"].get<double>(), 1.0);
+  ASSERT_EQ(s["objects"].size(), 1u) << s["objects"].dump();
+  const json& box = s["objects"][0];
+  EXPECT_EQ(box["true_id"], "box");
+  EXPECT_TRUE(box["movable"].get<bool>());
+  EXPECT_GE(box["pushes"].get<int>(), 3);
+  EXPECT_TRUE(fs::exists(out / "models" / (box["id"].get<std::string>() + ".ply")));
+  // Bounds with margin over what the run gives (notebooks_docs/explore.md has the measured numbers).
+  EXPECT_GE(box["segmentation"]["recall"].get<double>(), 0.8);
+  EXPECT_LE(box["segmentation"]["false_positive_rate"].get<double>(), 0.1);
+  EXPECT_LE(box["model"]["chamfer_mean_m"].get<double>(), 0.003);
+  EXPECT_GE(box["model"]["completeness"].get<double>(), 0.4);
+  ASSERT_TRUE(s["push_error"]["translate_median_m"].is_number());
+  EXPECT_LE(s["push_error"]["translate_median_m"].get<double>(), 0.02);
+  EXPECT_LE(s["tracking_error"]["median_trans_m"].get<double>(), 0.005);
+  // One trace record per step, in the summary's order.
+  std::ifstream trace(out / "trace.jsonl");
+  size_t lines = 0;
+  for (std::string line; std::getline(trace, line); ++lines) EXPECT_TRUE(json::parse(line).contains("kind"));
+  EXPECT_EQ(lines, box["steps"].size());
+}
+
+TEST(Explore, AFixedObjectIsReportedNotMovable) {
+  const json s = explore("fixed", R"(
+  - {id: anvil, shape: {type: box, size: [0.1, 0.08, 0.06]}, pose: {x: 0.0, y: 0.05}, mass: 1.0, static: true}
+)", "--no-pictures");
+  const json* anvil = objectOf(s, "anvil");
+  ASSERT_NE(anvil, nullptr) << s.dump();
+  EXPECT_FALSE((*anvil)["movable"].get<bool>());
+  EXPECT_EQ((*anvil)["stop_reason"], "not_movable");
+}
+
+TEST(Explore, ACandidateOutOfReachIsListedAndNotPushed) {
+  const json s = explore("far", R"(
+  - {id: far, shape: {type: box, size: [0.08, 0.08, 0.06]}, pose: {x: 0.45, y: 0.33}, mass: 0.3}
+)", "--no-pictures");
+  EXPECT_EQ(s["unreachable_candidates"].size(), 1u) << s.dump();
+  EXPECT_TRUE(s["objects"].empty()) << s["objects"].dump();
+  EXPECT_EQ(s["unmatched_true_objects"], json::array({"far"}));
+}
+
+TEST(Explore, BadConfigurationsFailWithOneLineAndWriteNothing) {
+  const fs::path dir = test::scratchFolder("explore_bad_config");
+  test::writeText((dir / "bad.yaml").string(), "planner:\n  xi1: 0.5\n  xi3: 0.5\n");
+  const CommandResult run = tactex("explore --config " + (dir / "bad.yaml").string() + " --out " + (dir / "run").string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("bad.yaml:3: planner.xi3: unknown key"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(dir / "run"));
+  const CommandResult missing = tactex("explore --config " + (dir / "none.yaml").string() + " --out " + (dir / "run").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("none.yaml"), std::string::npos) << missing.output;
+  EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
+TEST(Explore, AReplayedCaptureGivesTheSameModelsAsTheLiveRun) {
+  const fs::path one_box = test::sourcePath("tests/fixtures/scenes/good/one_box.yaml");
+  const fs::path dir = test::scratchFolder("explore_replay");
+  const CommandResult live = tactex("explore --scene " + one_box.string() + " --out " + (dir / "live").string() + " --seed 4 --no-pictures");
+  ASSERT_EQ(live.exit_code, 0) << live.output;
+  const CommandResult replay = tactex("explore --scene " + one_box.string() + " --replay " + (dir / "live" / "capture").string() +
+                                      " --out " + (dir / "replay").string() + " --seed 4 --no-pictures");
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
+  size_t compared = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "live" / "models")) {
+    const fs::path other = dir / "replay" / "models" / entry.path().filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_EQ(test::readText(entry.path().string()), test::readText(other.string())) << entry.path().filename();
+    ++compared;
+  }
+  EXPECT_GE(compared, 1u);
+  // Another planner plans other pushes: the replay refuses to invent their outcome, and the run fails.
+  const CommandResult other = tactex("explore --scene " + one_box.string() + " --replay " + (dir / "live" / "capture").string() +
+                                     " --out " + (dir / "other").string() + " --seed 4 --planner nlopt --no-pictures");
+  EXPECT_EQ(other.exit_code, 2) << other.output;
+  EXPECT_NE(other.output.find("differs from the recorded one"), std::string::npos) << other.output;
+  EXPECT_FALSE(fs::exists(dir / "other"));
+}
+
+}  // namespace
+}  // namespace tactex
