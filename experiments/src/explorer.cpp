@@ -253,6 +253,22 @@ class Explorer {
     return p;
   }
 
+  /// Where the fingers push: height_fraction of the object's height, within [min, max], and low
+  /// enough not to tip it (tip_fraction of half its depth along the push).
+  double pushHeight(double top, double depth) const {
+    const PlanningSection& p = settings_.planning;
+    const double h = std::min({p.height_fraction * top, p.max_height, p.tip_fraction * 0.5 * depth});
+    return std::max(h, p.min_height);
+  }
+
+  static double extentAlong(const std::vector<Vec2>& hull, const Vec2& direction) {
+    if (hull.empty() || !(direction.norm() > 0.0)) return 0.0;
+    const Vec2 d = direction.normalized();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Vec2& p : hull) lo = std::min(lo, p.dot(d)), hi = std::max(hi, p.dot(d));
+    return hi - lo;
+  }
+
   Vec2 worldPoint(const Vec2& plane_xy) const {
     return (result_.T_world_plane * Vec3(plane_xy.x(), plane_xy.y(), 0.0)).head<2>();
   }
@@ -392,10 +408,9 @@ class Explorer {
       translate.plan_status = planning::toString(plan.status);
       translate.plan_seconds = since(t);
       result_.seconds.planning += since(t);
-      geometry_.height = std::clamp(settings_.planning.height_fraction * top, settings_.planning.min_height,
-                                    settings_.planning.max_height);
       if (plan.status == planning::PlanStatus::kOk) {
         const Vec2 translation(plan.goal.x - plan.start.x, plan.goal.y - plan.start.y);
+        geometry_.height = pushHeight(top, extentAlong(problem.object.hull, translation));
         const planning::TranslationalPush push = planning::translationalPush(problem.object, translation, geometry_);
         if (!push.ok) {
           translate.status = "not pushed: " + push.why;
@@ -439,7 +454,18 @@ class Explorer {
       rotate.status = "not pushed: near-circular footprint";  // thesis Sec. 5.2.3
     } else {
       rotate.footprint_centre = worldPoint(here.object.centre);
-      const planning::RotationalPush push = planning::rotationalPush(here.object, plan.goal.theta, geometry_);
+      geometry_.height = pushHeight(top, std::min(here.object.l1, here.object.l2));
+      planning::RotationalPush push = planning::rotationalPush(here.object, plan.goal.theta, geometry_);
+      // A centre of rotation far off drags the object along (its centre moves |q - c| 2 sin(angle / 2)):
+      // beyond max_rotation_shift, the thesis's arc about the geometric centre instead.
+      const auto shift = [&](const planning::RotationalPush& r) {
+        return (r.rotation_centre - here.object.centre).norm() * 2.0 * std::abs(std::sin(0.5 * plan.goal.theta));
+      };
+      if (push.ok && shift(push) > settings_.planning.max_rotation_shift) {
+        planning::PushGeometrySettings about_centre = geometry_;
+        about_centre.quasi_static_rotation = false;
+        push = planning::rotationalPush(here.object, plan.goal.theta, about_centre);
+      }
       if (!push.ok) {
         rotate.status = "not pushed: " + push.why;
       } else if (planning::gripperClearance(push.action, geometry_, planning::SceneCollision(here)) < 0.0) {
@@ -447,7 +473,12 @@ class Explorer {
       } else {
         rotate.action = toWorld(push.action, result_.T_world_plane);
         rotate.has_action = true;
-        rotate.planned = {0.0, 0.0, plan.goal.theta};
+        // The footprint's centre turned about the push's centre of rotation q: c' = q + R (c - q).
+        const Vec2 c = here.object.centre, q = push.rotation_centre;
+        const Eigen::Rotation2Dd R(plan.goal.theta);
+        const Vec2 moved = (q + R * (c - q)) - c;
+        const Vec2 d = (result_.T_world_plane.linear() * Vec3(moved.x(), moved.y(), 0.0)).head<2>();
+        rotate.planned = {d.x(), d.y(), plan.goal.theta};
       }
     }
     rotate.plan_seconds = since(t2);

@@ -59,6 +59,7 @@ void visitFields(V& v, perception::InitialPushSettings& s) {
   v.value("distance", s.distance);
   v.value("height_fraction", s.height_fraction);
   v.value("min_height", s.min_height);
+  v.value("tip_fraction", s.tip_fraction);
   using W = perception::InitialPushSettings::WithoutFace;
   v.choice("without_face", s.without_face, Names<W>{{"none", W::kNone}, {"near_side", W::kNearSide}});
 }
@@ -176,6 +177,8 @@ void visitFields(V& v, PlanningSection& s) {
     v.value("height_fraction", s.height_fraction);
     v.value("min_height", s.min_height);
     v.value("max_height", s.max_height);
+    v.value("tip_fraction", s.tip_fraction);
+    v.value("max_rotation_shift", s.max_rotation_shift);
   });
   v.section("footprint", [&] {
     planning::FootprintSettings& f = s.footprint;

@@ -20,6 +20,7 @@ std::string InitialPushSettings::validate() const {
   if (!(distance > 0.0)) return "distance must be positive";
   if (!(min_height >= 0.0)) return "min_height must be >= 0";
   if (!(height_fraction > 0.0 && height_fraction <= 1.0)) return "height_fraction must be in (0, 1]";
+  if (!(tip_fraction > 0.0)) return "tip_fraction must be positive";
   return "";
 }
 
@@ -117,6 +118,24 @@ std::vector<Region> growRegions(const OrganizedCloud& cloud, const std::vector<E
   return kept;
 }
 
+namespace {
+
+/// height_fraction of the candidate's height, no higher than tip_fraction of half its depth along
+/// `along` (a unit vector in the plane), no lower than min_height.
+double pushHeight(const OrganizedCloud& cloud, const Candidate& c, const Eigen::Vector3d& along,
+                  const InitialPushSettings& settings) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const size_t i : c.pixels) {
+    const double t = cloud.points[i].cast<double>().dot(along);
+    lo = std::min(lo, t), hi = std::max(hi, t);
+  }
+  double h = settings.height_fraction * c.height;
+  if (hi > lo) h = std::min(h, settings.tip_fraction * 0.5 * (hi - lo));
+  return std::max(h, settings.min_height);
+}
+
+}  // namespace
+
 InitialPushResult initialPush(const OrganizedCloud& cloud, const Plane& plane, const CandidateResult& candidates,
                               const Isometry3& T_world_cloud, const InitialPushSettings& settings) {
   if (const std::string problem = settings.validate(); !problem.empty())
@@ -161,7 +180,7 @@ InitialPushResult initialPush(const OrganizedCloud& cloud, const Plane& plane, c
     a.contact = (T_world_cloud * contact).head<2>();
     a.direction = (T_world_cloud.linear() * along).head<2>().normalized();
     a.distance = settings.distance;
-    a.height = std::max(settings.height_fraction * target->height, settings.min_height);
+    a.height = pushHeight(cloud, *target, along, settings);
     result.candidate = target->id;
     result.without_face = true;
     result.status = InitialPushStatus::kOk;
@@ -180,9 +199,11 @@ InitialPushResult initialPush(const OrganizedCloud& cloud, const Plane& plane, c
   a.contact = contact_world.head<2>();
   a.direction = direction_world.head<2>().normalized();
   a.distance = settings.distance;
-  const double candidate_height = label >= 0 ? candidates.candidates[static_cast<size_t>(label)].height
-                                             : plane.signedDistance(side->centre) * 2.0;
-  a.height = std::max(settings.height_fraction * candidate_height, settings.min_height);
+  if (label >= 0) {
+    a.height = pushHeight(cloud, candidates.candidates[static_cast<size_t>(label)], along, settings);
+  } else {
+    a.height = std::max(settings.height_fraction * plane.signedDistance(side->centre) * 2.0, settings.min_height);
+  }
   result.status = InitialPushStatus::kOk;
   return result;
 }

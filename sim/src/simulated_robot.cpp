@@ -11,6 +11,7 @@ std::string SimulatedRobotSettings::validate() const {
   if (std::string p = physics.validate(); !p.empty()) return "physics: " + p;
   if (!(frame_period > 0.0)) return "frame_period must be positive";
   if (!(max_object_jump > 0.0)) return "max_object_jump must be positive";
+  if (!(min_timestep > 0.0 && min_timestep <= physics.timestep)) return "min_timestep must be in (0, physics.timestep]";
   return "";
 }
 
@@ -49,30 +50,50 @@ ExecutionReport SimulatedRobot::execute(const PushAction& action) {
   if (const std::string problem = checkAction(action, scene_); !problem.empty()) throw InputError("push: " + problem);
   const std::vector<Isometry3> before = physics_->objectPoses();
   const auto t0 = std::chrono::steady_clock::now();
+  const auto rebuild = [&](const std::vector<Isometry3>& poses, double timestep) {
+    Scene restart = scene_;
+    for (size_t i = 0; i < restart.objects.size(); ++i) restart.objects[i].T_world_object = poses[i];
+    PhysicsSettings physics = settings_.physics;
+    physics.timestep = timestep;
+    physics_ = std::make_unique<PhysicsWorld>(restart, physics);
+  };
+  // MuJoCo diverges on a few contacts (the tall box; notebooks_docs/physics.md): the push is run
+  // again from the same poses with half the time step, down to min_timestep, before it fails.
   std::string failure;
   PushOutcome outcome;
-  try {
-    outcome = physics_->execute(action);
-    for (size_t i = 0; i < before.size() && failure.empty(); ++i) {
-      const double jump = (outcome.poses_after[i].translation() - before[i].translation()).norm();
-      if (jump > settings_.max_object_jump)
-        failure = "the simulation flung '" + scene_.objects[i].id + "' " + std::to_string(jump) + " m";
+  double timestep = settings_.physics.timestep;
+  for (;;) {
+    failure.clear();
+    try {
+      outcome = physics_->execute(action);
+      for (size_t i = 0; i < before.size() && failure.empty(); ++i) {
+        const double jump = (outcome.poses_after[i].translation() - before[i].translation()).norm();
+        if (jump > settings_.max_object_jump)
+          failure = "the simulation flung '" + scene_.objects[i].id + "' " + std::to_string(jump) + " m";
+      }
+    } catch (const std::runtime_error& e) {
+      failure = e.what();
     }
-  } catch (const std::runtime_error& e) {
-    failure = e.what();
+    if (failure.empty() || timestep / 2 < settings_.min_timestep) break;
+    timestep /= 2;
+    rebuild(before, timestep);
+    ++reruns_;
   }
-  if (!failure.empty()) {  // a known MuJoCo instability (notebooks_docs/planning.md): undo the push
-    Scene restart = scene_;
-    for (size_t i = 0; i < restart.objects.size(); ++i) restart.objects[i].T_world_object = before[i];
-    physics_ = std::make_unique<PhysicsWorld>(restart, settings_.physics);
+  if (!failure.empty()) {  // undo the push
+    rebuild(before, settings_.physics.timestep);
     physics_seconds_ += since(t0);
     throw std::runtime_error("simulation failed: " + failure);
   }
-  physics_seconds_ += since(t0);
-  simulated_seconds_ += outcome.simulated_seconds;
   ExecutionReport report;
   report.status = outcome.status;
   report.detail = outcome.detail;
+  if (timestep != settings_.physics.timestep) {
+    report.detail += (report.detail.empty() ? "" : "; ") + std::string("simulated again with a ") +
+                     std::to_string(timestep * 1e3) + " ms step (MuJoCo diverged at the default)";
+    rebuild(outcome.poses_after, settings_.physics.timestep);
+  }
+  physics_seconds_ += since(t0);
+  simulated_seconds_ += outcome.simulated_seconds;
   report.gripper_path = std::move(outcome.gripper_path);
   report.seconds = outcome.simulated_seconds;
   return report;

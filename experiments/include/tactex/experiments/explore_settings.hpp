@@ -34,7 +34,10 @@ struct PlanningSection {
   planning::SceneObstacleSettings obstacles;
   double height_fraction = 0.35;  // of the object's height above the support: where the fingers push ...
   double min_height = 0.015;      // m ... at least this ...
-  double max_height = 0.05;       // m ... and at most this
+  double max_height = 0.05;       // m ... and at most this, and at most tip_fraction of half the
+  double tip_fraction = 0.8;      // footprint's depth along the push (perception::InitialPushSettings)
+  double max_rotation_shift = 0.05;  // m: a rotational push whose quasi-static centre of rotation would
+                                     // carry the footprint's centre farther turns about the centre instead
 };
 
 struct ExploreLoopSettings {

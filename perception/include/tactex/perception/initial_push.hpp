@@ -41,6 +41,10 @@ struct InitialPushSettings {
   double distance = 0.05;          // m, length of the push
   double height_fraction = 0.4;    // of the candidate's height: push below its centre of mass
   double min_height = 0.01;        // m: the fingers push at least this high above the plane
+  double tip_fraction = 0.8;       // and at most this fraction of half the candidate's depth along the
+                                   // push: a block pushed higher than depth / (2 mu) tips (quasi-static
+                                   // balance about its front edge; mu <= 1 assumed), a tall narrow box
+                                   // pushed at 40 % of its height does
   enum class WithoutFace { kNone, kNearSide };
   WithoutFace without_face = WithoutFace::kNearSide;  // no side face (a stone): kNearSide pushes the
                                    // largest candidate at the side nearest the camera, away from it

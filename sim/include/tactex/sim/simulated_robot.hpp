@@ -16,6 +16,7 @@ struct SimulatedRobotSettings {
   PhysicsSettings physics;
   double frame_period = 1.0 / 30.0;  // s between frames
   double max_object_jump = 0.5;      // m: a push that moves an object farther is a simulation failure
+  double min_timestep = 0.001;       // s: a diverged push is run again with half the step, down to this
   std::string validate() const;
 };
 
@@ -31,8 +32,10 @@ class SimulatedRobot final : public Sensor, public Manipulator, public GroundTru
   std::vector<RgbdFrame> sense(int count) override;
 
   RobotSpec robot() const override { return scene_.robot; }
-  /// Runs the push in MuJoCo. When MuJoCo diverges (or flings an object), the world is rebuilt
-  /// with every object where it stood before the push and std::runtime_error is thrown.
+  /// Runs the push in MuJoCo. When MuJoCo diverges (or flings an object), the push is run again
+  /// from the same poses with half the time step (down to min_timestep; the detail says so); when
+  /// that fails too, the world is rebuilt with every object where it stood before the push and
+  /// std::runtime_error is thrown.
   ExecutionReport execute(const PushAction& action) override;
 
   const std::vector<SceneObject>& objects() const override { return scene_.objects; }
@@ -42,6 +45,7 @@ class SimulatedRobot final : public Sensor, public Manipulator, public GroundTru
   double simulatedSeconds() const { return simulated_seconds_; }
   double physicsWallSeconds() const { return physics_seconds_; }
   double renderingWallSeconds() const { return rendering_seconds_; }
+  int reruns() const { return reruns_; }  // pushes simulated again with a smaller step
 
  private:
   Scene scene_;
@@ -49,6 +53,7 @@ class SimulatedRobot final : public Sensor, public Manipulator, public GroundTru
   RgbdSensor sensor_;
   std::unique_ptr<PhysicsWorld> physics_;
   std::uint64_t frame_index_ = 0;
+  int reruns_ = 0;
   double simulated_seconds_ = 0.0, physics_seconds_ = 0.0, rendering_seconds_ = 0.0;
 };
 
