@@ -1,3 +1,5 @@
+#include "explore_report.hpp"
+
 #include <tactex/experiments/explore_output.hpp>
 #include <tactex/models/capture.hpp>
 #include <tactex/models/error.hpp>
@@ -399,6 +401,7 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
       writePngRgb(seg, (dir / "overlays" / previewFileName("segmentation", s)).string());
     }
   }
+  writeExploreReport((dir / "report.html").string(), result, summary);
   writeFileAtomically((dir / "summary.json").string(), [&](std::ostream& out) { out << summary.dump(2) << "\n"; }, false);
   return scores;
 }

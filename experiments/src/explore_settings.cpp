@@ -32,6 +32,12 @@ std::string RefineSection::validate() const {
   return "";
 }
 
+perception::SceneTrackerSettings defaultTracking() {
+  perception::SceneTrackerSettings t;
+  t.projection.see_through_tolerance = 0.015;
+  return t;
+}
+
 perception::SceneTrackerSettings ExploreSettings::trackerSettings() const {
   perception::SceneTrackerSettings t = tracking;
   t.observation = filter;

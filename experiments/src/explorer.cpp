@@ -241,12 +241,27 @@ class Explorer {
     for (const Eigen::Vector3f& q : points) top = std::max(top, (T_plane_camera * q.cast<double>()).z());
     planning::SceneObstacles scene =
         planning::sceneObstacles(tracker_->observations().back().cloud, T_camera_plane_, own, settings_.planning.obstacles);
-    p.obstacle_points = std::move(scene.points);
     p.table = std::move(scene.support);
+    // The start must be admissible: what lies within the object's own footprint (grown by the
+    // planner's clearance) is the object itself or a neighbour's model overlapping it by its error,
+    // never room the object could leave. Obstacle points there are dropped, and so are other
+    // models' hulls that overlap it (their scene points still count).
+    std::vector<Vec2> grown;
+    if (p.object.status == planning::FootprintStatus::kOk) {
+      const double margin = settings_.planning.planner.clearance + 0.002;
+      for (size_t k = 0; k < p.object.hull.size(); ++k) grown.push_back(p.object.hull[k] + margin * p.object.normals[k]);
+      for (size_t k = 0; k < p.object.hull.size(); ++k)
+        grown.push_back(p.object.hull[(k + 1) % p.object.hull.size()] + margin * p.object.normals[k]);
+      grown = convexHull(grown);
+    }
+    for (const Vec2& q : scene.points)
+      if (grown.empty() || !planning::pointInPolygon(grown, q)) p.obstacle_points.push_back(q);
     for (const perception::ObjectModel& other : tracker_->models()) {
       if (other.id() == id || other.size() == 0 || !other.knowsState(s)) continue;
       const Polygon2 hull = convexHull(planning::projectToPlane(posed(other, s), T_camera_plane_));
-      if (hull.size() >= 3) p.obstacle_polygons.push_back(hull);
+      if (hull.size() < 3) continue;
+      if (!grown.empty() && polygonDistance(hull, p.object.hull) <= 0.0) continue;
+      p.obstacle_polygons.push_back(hull);
     }
     const Vec3 base = T_camera_plane_.inverse() * (camera_.T_world_camera.inverse() * Vec3(robot_.base.x(), robot_.base.y(), 0.0));
     p.reach = {base.head<2>(), robot_.reach_min, robot_.reach_max};
@@ -402,10 +417,24 @@ class Explorer {
     } else if (const std::string bad = problem.validate(); !bad.empty()) {
       translate.plan_status = "problem: " + bad;
     } else {
-      const planning::PotentialField field(problem, settings_.planning.planner);
       const planning::SceneCollision collision(problem);
-      plan = planner_->plan(field, collision);
-      translate.plan_status = planning::toString(plan.status);
+      plan = planner_->plan(planning::PotentialField(problem, settings_.planning.planner), collision);
+      const planning::Configuration start{problem.object.centre.x(), problem.object.centre.y(), 0.0};
+      const double start_clearance = collision.signedDistance(start);
+      if (plan.status == planning::PlanStatus::kStartInvalid && start_clearance > 0.001 && collision.inReach(start)) {
+        // Pushed against a neighbour, the object stands closer to it than the planner's clearance
+        // (but does not touch it): plan again with half the clearance it has.
+        planning::PlannerSettings closer = settings_.planning.planner;
+        closer.clearance = std::min(closer.clearance, 0.5 * start_clearance);
+        plan = planning::makePlanner(closer)->plan(planning::PotentialField(problem, closer), collision);
+        translate.plan_status = std::string(planning::toString(plan.status)) + " (clearance " +
+                                std::to_string(closer.clearance * 1e3) + " mm)";
+      } else {
+        translate.plan_status = planning::toString(plan.status);
+      }
+      if (plan.status == planning::PlanStatus::kStartInvalid)  // why, for the trace
+        translate.status = "not pushed: the start is inadmissible (FCL clearance " + std::to_string(start_clearance * 1e3) +
+                           " mm, in reach " + (collision.inReach(start) ? "yes" : "no") + ")";
       translate.plan_seconds = since(t);
       result_.seconds.planning += since(t);
       if (plan.status == planning::PlanStatus::kOk) {
@@ -455,16 +484,15 @@ class Explorer {
     } else {
       rotate.footprint_centre = worldPoint(here.object.centre);
       geometry_.height = pushHeight(top, std::min(here.object.l1, here.object.l2));
-      planning::RotationalPush push = planning::rotationalPush(here.object, plan.goal.theta, geometry_);
-      // A centre of rotation far off drags the object along (its centre moves |q - c| 2 sin(angle / 2)):
-      // beyond max_rotation_shift, the thesis's arc about the geometric centre instead.
-      const auto shift = [&](const planning::RotationalPush& r) {
-        return (r.rotation_centre - here.object.centre).norm() * 2.0 * std::abs(std::sin(0.5 * plan.goal.theta));
-      };
-      if (push.ok && shift(push) > settings_.planning.max_rotation_shift) {
-        planning::PushGeometrySettings about_centre = geometry_;
-        about_centre.quasi_static_rotation = false;
-        push = planning::rotationalPush(here.object, plan.goal.theta, about_centre);
+      // A centre of rotation q far off drags the object along: its centre moves 2 |q - c| sin(angle / 2).
+      // Beyond max_rotation_shift the turn is made smaller (the next plan turns it on), so that the
+      // quasi-static arc stays accurate and the object stays near where the plan put it.
+      double angle = plan.goal.theta;
+      planning::RotationalPush push = planning::rotationalPush(here.object, angle, geometry_);
+      const double lever = (push.rotation_centre - here.object.centre).norm();
+      if (push.ok && 2.0 * lever * std::abs(std::sin(0.5 * angle)) > settings_.planning.max_rotation_shift) {
+        angle = std::copysign(2.0 * std::asin(std::min(1.0, settings_.planning.max_rotation_shift / (2.0 * lever))), angle);
+        push = planning::rotationalPush(here.object, angle, geometry_);
       }
       if (!push.ok) {
         rotate.status = "not pushed: " + push.why;
@@ -475,10 +503,10 @@ class Explorer {
         rotate.has_action = true;
         // The footprint's centre turned about the push's centre of rotation q: c' = q + R (c - q).
         const Vec2 c = here.object.centre, q = push.rotation_centre;
-        const Eigen::Rotation2Dd R(plan.goal.theta);
+        const Eigen::Rotation2Dd R(angle);
         const Vec2 moved = (q + R * (c - q)) - c;
         const Vec2 d = (result_.T_world_plane.linear() * Vec3(moved.x(), moved.y(), 0.0)).head<2>();
-        rotate.planned = {d.x(), d.y(), plan.goal.theta};
+        rotate.planned = {d.x(), d.y(), angle};
       }
     }
     rotate.plan_seconds = since(t2);

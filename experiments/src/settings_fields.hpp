@@ -123,6 +123,7 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.section("projection", [&] {
     v.value("splat_size", s.projection.splat_size);
     v.value("occlusion_tolerance", s.projection.occlusion_tolerance);
+    v.value("see_through_tolerance", s.projection.see_through_tolerance);
     v.value("close_radius", s.projection.close_radius);
   });
   v.value("support_margin", s.support_margin);

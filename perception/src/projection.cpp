@@ -58,6 +58,7 @@ void cols(const std::uint8_t* in, int in_stride, std::uint8_t* out, int out_stri
 std::string ProjectionSettings::validate() const {
   if (!(std::isfinite(splat_size) && splat_size > 0.0)) return "splat_size must be positive";
   if (std::isnan(occlusion_tolerance)) return "occlusion_tolerance must be a number";
+  if (std::isnan(see_through_tolerance)) return "see_through_tolerance must be a number";
   if (close_radius < 0) return "close_radius must not be negative";
   return "";
 }
@@ -136,6 +137,12 @@ ProjectedMask projectPoints(const std::vector<Eigen::Vector3f>& points_obj, cons
     const float observed = observed_depth->data[i];
     return observed > 0.0f && observed < zbuf[i] - tolerance;
   };
+  const bool see_through = observed_depth && settings.see_through_tolerance > 0.0;
+  const float behind = static_cast<float>(settings.see_through_tolerance);
+  const auto seen_through = [&](size_t i) {  // the view measures a surface behind the model: not the object
+    const float observed = observed_depth->data[i];
+    return observed > 0.0f && observed > zbuf[i] + behind;
+  };
 
   // Work on the splats' bounding box grown by 2 r: the closing sets nothing beyond the box grown by
   // r, and the erosion windows of those pixels are clipped only at the image edge (which erodes nothing).
@@ -150,6 +157,10 @@ ProjectedMask projectPoints(const std::vector<Eigen::Vector3f>& points_obj, cons
       if (zbuf[i] == 0.0f) continue;
       if (occlusion && occluded(i)) {
         ++out.occluded;
+        continue;
+      }
+      if (see_through && seen_through(i)) {
+        ++out.seen_through;
         continue;
       }
       mask[static_cast<std::ptrdiff_t>(y) * W + x] = 1;

@@ -49,7 +49,7 @@ TEST(Explore, ATinySceneIsExploredEndToEnd) {
   const fs::path out = fs::path(test::scratchFolder("explore_one_box")) / "run";
   const CommandResult run = tactex("explore --scene " + one_box.string() + " --out " + out.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  for (const char* f : {"summary.json", "trace.jsonl", "capture/capture.yaml", "overlays/segmentation_state000.png"})
+  for (const char* f : {"summary.json", "trace.jsonl", "report.html", "capture/capture.yaml", "overlays/segmentation_state000.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream in(out / "summary.json");
   const json s = json::parse(in);
@@ -74,6 +74,11 @@ TEST(Explore, ATinySceneIsExploredEndToEnd) {
   size_t lines = 0;
   for (std::string line; std::getline(trace, line); ++lines) EXPECT_TRUE(json::parse(line).contains("kind"));
   EXPECT_EQ(lines, box["steps"].size());
+  // The report is one page with its pictures inside.
+  const std::string report = test::readText((out / "report.html").string());
+  EXPECT_NE(report.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_NE(report.find(box["id"].get<std::string>() + " = box"), std::string::npos);
+  EXPECT_EQ(report.find("src=\"http"), std::string::npos);
 }
 
 TEST(Explore, AFixedObjectIsReportedNotMovable) {

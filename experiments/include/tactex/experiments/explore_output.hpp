@@ -5,6 +5,7 @@
 //   overlays/              change sets per push, segmentation per state, the planned pushes
 //   capture/               the run as a capture (written while it runs)
 //   trace.jsonl            one record per push
+//   report.html            one self-contained page: the scene, segmentations, model views, errors
 //   summary.json           the contract of schemas/summary.schema.json
 // Ground truth (the capture's masks and poses, the true meshes) is read here only, to score.
 

@@ -37,7 +37,7 @@ struct PlanningSection {
   double max_height = 0.05;       // m ... and at most this, and at most tip_fraction of half the
   double tip_fraction = 0.8;      // footprint's depth along the push (perception::InitialPushSettings)
   double max_rotation_shift = 0.05;  // m: a rotational push whose quasi-static centre of rotation would
-                                     // carry the footprint's centre farther turns about the centre instead
+                                     // carry the footprint's centre farther turns by less
 };
 
 struct ExploreLoopSettings {
@@ -61,11 +61,16 @@ struct RefineSection {
   std::string validate() const;
 };
 
+/// The tracker's defaults for exploration: masks also drop pixels where the view sees past the model
+/// (ProjectionSettings::see_through_tolerance 1.5 cm).
+perception::SceneTrackerSettings defaultTracking();
+
 struct ExploreSettings {
   std::uint64_t seed = 0;  // every random choice (sensor noise, RANSAC) flows from it
   perception::ObservationSettings filter;
   PerceptionSection perception;
-  perception::SceneTrackerSettings tracking;  // its observation, plane and candidates come from the sections above
+  perception::SceneTrackerSettings tracking = defaultTracking();  // its observation, plane and candidates come
+                                                                  // from the sections above
   PlanningSection planning;                   // YAML section `planner`
   ExploreLoopSettings explore;
   RefineSection refine;

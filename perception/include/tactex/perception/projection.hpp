@@ -17,6 +17,10 @@ struct ProjectionSettings {
                                     // models' default voxel: wider splats only grow the silhouette
   double occlusion_tolerance = 0.01;  // m: where the observed depth is closer than the model's by more,
                                       // something else stands in front: not the object. <= 0: off
+  double see_through_tolerance = 0.0;  // m: > 0: where the observed depth is farther than the model's by more,
+                                       // the view sees past the model (its silhouette is a little wide, a
+                                       // point is off): not the object. Off by default (the thesis projects
+                                       // the model alone); exploration turns it on
   int close_radius = 1;             // px: morphological closing of the mask (fills splat gaps); 0 off
   std::string validate() const;
 };
@@ -26,6 +30,7 @@ struct ProjectedMask {
   Image<float> depth;        // m, z-buffer of the model (0 where empty)
   size_t pixels = 0;         // set in mask
   size_t occluded = 0;       // pixels the z-buffer had but the observed depth put in front
+  size_t seen_through = 0;   // pixels the z-buffer had but the observed depth put behind (see_through_tolerance)
 };
 
 /// Projects `points_obj` (the model's frame) placed by `T_camera_obj` into the image of `K` with a
