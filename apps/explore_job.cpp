@@ -1,6 +1,7 @@
 #include "explore_job.hpp"
 
 #include "capture_job.hpp"
+#include "tracking_eval.hpp"
 
 #include <tactex/models/action_io.hpp>
 #include <tactex/models/capture.hpp>
@@ -26,13 +27,19 @@ std::string ExploreOptions::validate() const {
 ExploreSummary runExplore(const ExploreOptions& options) {
   if (const std::string p = options.validate(); !p.empty()) throw InputError("explore: " + p);
   const bool embedded = options.scene.empty();
-  const Scene scene = embedded ? parseScene(embeddedDefaultScene(), "tabletop.yaml (embedded)", ".") : loadScene(options.scene);
+  Scene scene = embedded ? parseScene(embeddedDefaultScene(), "tabletop.yaml (embedded)", ".") : loadScene(options.scene);
+  std::string name = embedded ? "tabletop.yaml (embedded)" : options.scene;
+  if (!options.ycb.empty()) {
+    if (options.data_dir.empty()) throw InputError("explore --ycb: no data folder (set TACTEX_DATA_DIR or --data-dir)");
+    scene = loneYcbScene(scene, options.data_dir, options.ycb);
+    name = scene.source;
+  }
   experiments::ExploreSettings settings =
       options.config.empty() ? experiments::ExploreSettings{} : experiments::loadExploreSettings(options.config);
   if (options.seed) settings.seed = *options.seed;
   if (!options.planner.empty()) settings.planning.planner.kind = options.planner;
   if (const std::string p = settings.validate(); !p.empty()) throw InputError(options.config.empty() ? "explore" : options.config, p);
-  return runExplore(scene, embedded ? "tabletop.yaml (embedded)" : options.scene, settings, options);
+  return runExplore(scene, name, settings, options);
 }
 
 ExploreSummary runExplore(const Scene& scene, const std::string& scene_name, const experiments::ExploreSettings& settings,

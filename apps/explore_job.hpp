@@ -17,6 +17,8 @@ struct ExploreOptions {
   std::optional<std::uint64_t> seed; // overrides the configuration's seed
   std::string planner;               // overrides planner.kind when set
   std::string replay;                // a capture to replay instead of simulating (the scene gives the robot)
+  std::string ycb;                   // explore this YCB object alone on the default table (needs data_dir)
+  std::string data_dir;              // TACTEX_DATA_DIR: objects/ycb
   bool pictures = true;
   std::string validate() const;
 };

@@ -198,6 +198,9 @@ int main(int argc, char** argv) {
   explore_cmd->add_option("--planner", explore.planner, "astar or nlopt (overrides planner.kind)");
   explore_cmd->add_option("--replay", explore.replay, "Replay this capture through the sensor interface instead of simulating");
   explore_cmd->add_flag("!--no-pictures", explore.pictures, "Do not write overlays/");
+  explore_cmd->add_option("--ycb", explore.ycb, "Explore this YCB object alone on the scene's table (e.g. 003_cracker_box)");
+  if (const char* data = std::getenv("TACTEX_DATA_DIR")) explore.data_dir = data;
+  explore_cmd->add_option("--data-dir", explore.data_dir, "Data folder with objects/ycb (default: $TACTEX_DATA_DIR)");
   explore_cmd->add_flag("--print-config", print_config, "Print the effective configuration as JSON and exit");
 
   try {

@@ -72,6 +72,8 @@ tracking:
   projection: {close_radius: 1, occlusion_tolerance: 0.01, see_through_tolerance: 0.015, splat_size: 0.002}
   relocalize: true
   relocalize_max_free_space: 0.03
+  split_distance: 0.005
+  split_motions: false
   support_margin: 0.008
 
 planner:
@@ -97,7 +99,7 @@ planner:
   xi1: 0.5
   xi2: 0.5
 
-explore: {frames: 5, growth_window: 3, known_overlap: 0.3, max_objects: 20, max_pushes: 16, max_stuck_pushes: 2,
-  min_growth: 0.02, stop_rotation_deg: 360.0, tried_distance: 0.03}
+explore: {frames: 5, growth_window: 3, known_overlap: 0.3, max_landings: 4, max_objects: 20, max_pushes: 16,
+  max_stuck_pushes: 2, min_growth: 0.02, min_model_points: 300, stop_rotation_deg: 360.0, tried_distance: 0.03}
 
 refine: {enabled: false}

@@ -328,6 +328,7 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
       const PushAction& a = st.action;
       json tj = {{"step", k}, {"object", o.id}, {"candidate", o.candidate}, {"from_state", st.from_state}, {"kind", st.kind},
                  {"executed", st.executed}, {"status", st.status}, {"planned", motionJson(st.planned)}};
+      if (!st.detail.empty()) tj["detail"] = st.detail;
       if (!st.plan_status.empty()) tj["plan"] = {{"status", st.plan_status}, {"seconds", st.plan_seconds}};
       if (st.has_action) {
         json aj = {{"type", toString(a.type)}, {"height", a.height}, {"contact", {a.contact.x(), a.contact.y()}}};

@@ -19,11 +19,13 @@ std::string ExploreLoopSettings::validate() const {
   if (max_pushes < 1) return "max_pushes must be >= 1";
   if (max_objects < 1) return "max_objects must be >= 1";
   if (max_stuck_pushes < 1) return "max_stuck_pushes must be >= 1";
+  if (max_landings < 0) return "max_landings must be >= 0";
   if (!std::isfinite(stop_rotation_deg)) return "stop_rotation_deg must be finite";
   if (growth_window < 0) return "growth_window must be >= 0";
   if (!(min_growth >= 0.0)) return "min_growth must be >= 0";
   if (!(known_overlap > 0.0 && known_overlap <= 1.0)) return "known_overlap must be in (0, 1]";
   if (!(tried_distance >= 0.0)) return "tried_distance must be >= 0";
+  if (min_model_points < 1) return "min_model_points must be >= 1";
   return "";
 }
 

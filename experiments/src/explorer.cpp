@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 
 namespace tactex::experiments {
 
@@ -109,6 +110,17 @@ class Explorer {
     if (first.candidates.empty()) result_.status = ExploreStatus::kNoCandidates;
 
     while (static_cast<int>(result_.objects.size()) < settings_.explore.max_objects) {
+      // The second of two touching objects that one push moved apart (split_motions) is explored
+      // before the next candidate: it has its model, no initial push is needed.
+      if (const std::string id = unexploredModel(); !id.empty()) {
+        ExploredObject o;
+        o.id = id;
+        o.first_state = model(id)->transitions().front().from_state + 1;
+        o.model_sizes.push_back(model(id)->size());
+        result_.objects.push_back(o);
+        followModel(static_cast<int>(result_.objects.size()) - 1);
+        continue;
+      }
       perception::CandidateResult candidates = currentCandidates();
       const int next = nearestUnknown(candidates);
       if (next < 0) break;
@@ -160,6 +172,12 @@ class Explorer {
     Image<std::uint8_t> known(view.width(), view.height(), 0);
     for (const perception::ObjectModel& m : tracker_->models()) {
       if (m.size() == 0 || !m.knowsState(s)) continue;
+      // Known: explored, or found not movable. A fragment some other push made (a neighbour
+      // knocked) does not make its object known: its candidate gets its initial push, and the
+      // change sets then grow that fragment's model.
+      bool explored = !m.movable;
+      for (const ExploredObject& o : result_.objects) explored = explored || o.id == m.id();
+      if (!explored) continue;
       const Image<std::uint8_t> mask = tracker_->projectedMask(m, s).mask;
       for (size_t i = 0; i < known.size(); ++i) known.data[i] |= mask.data[i];
     }
@@ -205,6 +223,8 @@ class Explorer {
     result_.seconds.physics += step.physics_seconds;
     step.executed = true;
     step.status = toString(report.status);
+    step.detail = report.detail;
+    step.action.landed = report.landed;
     step.action.executed = true;
     step.action.status = report.status;
     step.action.gripper_path = report.gripper_path;
@@ -234,7 +254,13 @@ class Explorer {
     const perception::ObjectModel& m = *model(id);
     const std::vector<Eigen::Vector3f> points = posed(m, s);
     planning::PlanningProblem p;
-    const std::vector<Vec2> own = planning::projectToPlane(points, T_camera_plane_);
+    std::vector<Vec2> own = planning::projectToPlane(points, T_camera_plane_);
+    if (const auto felt = felt_.find(id); felt != felt_.end()) {  // where the fingers landed on it
+      const Eigen::Isometry3f T = m.T_camera_obj(s).cast<float>();
+      std::vector<Eigen::Vector3f> touched;
+      for (const Eigen::Vector3f& q : felt->second) touched.push_back(T * q);
+      for (const Vec2& q : planning::projectToPlane(touched, T_camera_plane_)) own.push_back(q);
+    }
     p.object = planning::computeFootprint(own, settings_.planning.footprint);
     const Isometry3 T_plane_camera = T_camera_plane_.inverse();
     top = 0.0;
@@ -292,6 +318,7 @@ class Explorer {
   /// was tracked (progress).
   bool account(ExploredObject& o, ExploreStep& step) {
     ++o.pushes;
+    if (step.action.landed && !o.id.empty()) feelLanding(o.id, step);
     if (!step.moved_model.empty() && step.moved_model != o.id)
       result_.warnings.push_back("the push after state " + std::to_string(step.from_state) + " aimed at " + o.id + " moved " +
                                  step.moved_model);
@@ -302,6 +329,25 @@ class Explorer {
     step.perceived = planarMotion(step.report.tracking.T_motion, camera_.T_world_camera, c);
     o.rotation_deg += std::abs(step.perceived.dtheta) * 180.0 / M_PI;
     return true;
+  }
+
+  /// The fingers came down on something (tactile exploration in the literal sense): where they
+  /// were to come down, the object stands. Both fingers' positions join the model's footprint (in
+  /// its own frame, so they move with it); the next plan's contacts lie beyond them.
+  void feelLanding(const std::string& id, const ExploreStep& step) {
+    const perception::ObjectModel* m = model(id);
+    if (!m || !m->knowsState(step.from_state)) return;
+    const std::vector<GripperWaypoint> path = gripperWaypoints(step.action, geometry_.finger_radius, 0.01);
+    if (path.empty()) return;
+    const GripperWaypoint& w = path.front();
+    const Vec2 across(-std::sin(w.yaw), std::cos(w.yaw));
+    const double offset = 0.5 * geometry_.finger_gap + geometry_.finger_radius;
+    const Isometry3 T_obj_camera = m->T_camera_obj(step.from_state).inverse() * camera_.T_world_camera.inverse();
+    for (const double side : {-1.0, 1.0}) {
+      const Vec2 xy = Vec2(w.x, w.y) + side * offset * across;
+      felt_[id].push_back((T_obj_camera * Vec3(xy.x(), xy.y(), step.action.height)).cast<float>());
+    }
+    ++landings_[id];
   }
 
   std::optional<StopReason> stopRule(const ExploredObject& o) const {
@@ -360,11 +406,31 @@ class Explorer {
       return addObject(std::move(o), std::move(step));
     }
     account(o, step);
+    if (!step.report.split_model.empty()) split_models_.push_back(step.report.split_model);
+    if (!step.report.split_model.empty())
+      result_.warnings.push_back("the initial push after state " + std::to_string(step.from_state) + " moved two objects: " + o.id +
+                                 " and " + step.report.split_model + " (modelled apart)");
     result_.objects.push_back(o);
     record(std::move(step));
+    followModel(object_index);
+  }
 
-    // Plan -> translate -> sense -> update -> rotate -> sense -> update, until a rule ends it.
-    int stuck = 0;
+  /// A model split off by a push (split_motions) of at least explore.min_model_points that no
+  /// object entry has explored yet.
+  std::string unexploredModel() const {
+    for (const perception::ObjectModel& m : tracker_->models()) {
+      if (!m.movable || m.size() < static_cast<size_t>(settings_.explore.min_model_points) || !m.knowsState(state())) continue;
+      if (std::find(split_models_.begin(), split_models_.end(), m.id()) == split_models_.end()) continue;
+      bool explored = false;
+      for (const ExploredObject& o : result_.objects) explored = explored || o.id == m.id();
+      if (!explored) return m.id();
+    }
+    return "";
+  }
+
+  /// Plan -> translate -> sense -> update -> rotate -> sense -> update, until a rule ends the object.
+  void followModel(int object_index) {
+    int stuck = 0, counted_landings = 0;
     std::optional<StopReason> stop;
     while (!(stop = stopRule(result_.objects[static_cast<size_t>(object_index)]))) {
       ExploredObject& me = result_.objects[static_cast<size_t>(object_index)];
@@ -378,7 +444,13 @@ class Explorer {
         stop = StopReason::kNoPlan;
         break;
       }
-      stuck = progress == Progress::kMoved ? 0 : stuck + 1;
+      // A push whose fingers landed on the object taught where it stands (feelLanding): not stuck,
+      // up to max_landings of them.
+      const auto landed = landings_.find(result_.objects[static_cast<size_t>(object_index)].id);
+      const int landings = landed == landings_.end() ? 0 : landed->second;
+      if (progress == Progress::kMoved || (landings > counted_landings && landings <= settings_.explore.max_landings)) stuck = 0;
+      else ++stuck;
+      counted_landings = landings;
       if (stuck >= settings_.explore.max_stuck_pushes) {
         stop = StopReason::kStuck;
         break;
@@ -528,6 +600,9 @@ class Explorer {
   std::unique_ptr<planning::PushPlanner> planner_;
   Isometry3 T_camera_plane_ = Isometry3::Identity();
   std::vector<Vec3> tried_;  // camera-frame centroids of candidates that could not be pushed
+  std::vector<std::string> split_models_;  // models split off by a push (the second object)
+  std::map<std::string, std::vector<Eigen::Vector3f>> felt_;  // per model: where fingers landed on it (model frame)
+  std::map<std::string, int> landings_;
   bool failed_ = false;      // the last push failed in the arm (or simulation)
   ExploreResult result_;
 };

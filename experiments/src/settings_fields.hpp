@@ -141,6 +141,8 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.value("free_space_lateral", s.free_space_lateral);
   v.value("free_space_min_points", s.free_space_min_points);
   v.value("model_support_margin", s.model_support_margin);
+  v.value("split_motions", s.split_motions);
+  v.value("split_distance", s.split_distance);
   v.value("relocalize", s.relocalize);
   v.value("relocalize_max_free_space", s.relocalize_max_free_space);
 }
@@ -204,11 +206,13 @@ void visitFields(V& v, ExploreLoopSettings& s) {
   v.value("max_pushes", s.max_pushes);
   v.value("max_objects", s.max_objects);
   v.value("max_stuck_pushes", s.max_stuck_pushes);
+  v.value("max_landings", s.max_landings);
   v.value("stop_rotation_deg", s.stop_rotation_deg);
   v.value("growth_window", s.growth_window);
   v.value("min_growth", s.min_growth);
   v.value("known_overlap", s.known_overlap);
   v.value("tried_distance", s.tried_distance);
+  v.value("min_model_points", s.min_model_points);
 }
 
 template <class V>

@@ -207,6 +207,7 @@ CaptureAction toCaptureAction(const PushAction& a, int after_state) {
   if (!a.target.empty()) c.text["target"] = a.target;
   if (a.executed) {
     c.text["status"] = toString(a.status);
+    if (a.landed) c.text["landed"] = "true";
     if (!a.gripper_path.empty()) n["gripper_path"] = flatten(a.gripper_path);
   }
   return c;
@@ -217,7 +218,7 @@ PushAction fromCaptureAction(const CaptureAction& c) {
   if (!type) bad(c, "unknown type '" + c.type + "' (allowed: translate, rotate, waypoints)");
   PushAction a;
   a.type = *type;
-  const std::vector<std::string> texts = {"target", "status"};
+  const std::vector<std::string> texts = {"target", "status", "landed"};
   switch (a.type) {
     case Type::kTranslate: {
       checkKeys(c, {"contact", "direction", "distance", "height", "gripper_path"}, texts);
@@ -248,6 +249,11 @@ PushAction fromCaptureAction(const CaptureAction& c) {
       bad(c, "unknown status '" + status->second + "' (allowed: ok, blocked, tipped, off_table, touched_static)");
     a.executed = true;
     a.status = *s;
+  }
+  if (const auto landed = c.text.find("landed"); landed != c.text.end()) {
+    if (landed->second != "true" && landed->second != "false") bad(c, "'landed' must be true or false");
+    if (!a.executed) bad(c, "'landed' without 'status'");
+    a.landed = landed->second == "true";
   }
   a.gripper_path = posesField(c, "gripper_path");
   if (!a.executed && !a.gripper_path.empty()) bad(c, "'gripper_path' without 'status'");

@@ -37,6 +37,7 @@ ExecutionReport CaptureReplay::execute(const PushAction& action) {
                                         "): replay with the configuration and seed of the recording run");
   ExecutionReport report;
   report.status = r.executed ? r.status : PushStatus::kOk;
+  report.landed = r.landed;
   report.gripper_path = r.gripper_path;
   return report;
 }

@@ -1,4 +1,5 @@
 #include <tactex/perception/scene_tracker.hpp>
+#include <tactex/solvers/correspondence.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -27,6 +28,7 @@ std::string SceneTrackerSettings::validate() const {
     return "max_free_space must be positive, free_space_margin >= 0 and free_space_min_points >= 1";
   if (!(relocalize_max_free_space >= 0.0)) return "relocalize_max_free_space must be >= 0";
   if (!(model_support_margin >= 0.0)) return "model_support_margin must be >= 0";
+  if (!(split_distance > 0.0)) return "split_distance must be positive";
   return "";
 }
 
@@ -444,6 +446,67 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
       }
     }
   }
+  // 4b. Two objects moved at once (touching objects, one candidate, pushed apart): no single motion
+  // explains the change sets. The change-set points the forward estimate carries onto the other
+  // view are one object, the rest another; when each part tracks on its own (status ok) and the
+  // two motions differ, they become two models. Only for a new model (the push that first moved
+  // a candidate): an existing model would keep points of both.
+  std::vector<std::uint32_t> other_minus, other_plus;
+  TrackingResult other_tracking;
+  if (settings_.split_motions && report.new_model && report.tracking.status != TrackingStatus::kOk &&
+      minus.size() >= 2 * static_cast<size_t>(settings_.tracking.min_points)) {
+    const solvers::ProjectiveTarget in_Q(Q.intrinsics, Q.cloud.points, Q.normals, use_Q, 2);
+    const solvers::ProjectiveTarget in_P(P.intrinsics, P.cloud.points, P.normals, use_P, 2);
+    const Eigen::Isometry3f T = report.tracking.T_motion.cast<float>(), T_inverse = T.inverse();
+    const float d = static_cast<float>(settings_.split_distance);
+    std::vector<std::uint32_t> a_minus, a_plus, b_minus, b_plus;
+    solvers::TargetPoint hit;
+    // A point follows the motion when it lands on the other view's surface: near a point there, within
+    // split_distance / 3 along that point's normal, the normals agreeing within 25 degrees.
+    const auto follows = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& normal, const Eigen::Isometry3f& M,
+                             const solvers::ProjectiveTarget& target) {
+      if (!p.allFinite() || !target.find(M * p, d, hit)) return false;
+      if (!hit.normal.allFinite() || !normal.allFinite()) return true;
+      return std::abs(hit.normal.dot(M * p - hit.point)) < d / 3.0f && hit.normal.dot(M.linear() * normal) > 0.9f;
+    };
+    for (const std::uint32_t i : minus) (follows(P.cloud.points[i], P.normals[i], T, in_Q) ? a_minus : b_minus).push_back(i);
+    for (const std::uint32_t i : plus) (follows(Q.cloud.points[i], Q.normals[i], T_inverse, in_P) ? a_plus : b_plus).push_back(i);
+    const size_t enough = static_cast<size_t>(settings_.tracking.min_points);
+    if (a_minus.size() >= enough && b_minus.size() >= enough) {
+      TrackingResult a = trackMotion(P, Q, a_minus, a_plus, Isometry3::Identity(), use_P, use_Q, settings_.tracking, support_normal);
+      TrackingResult b = trackMotion(P, Q, b_minus, b_plus, Isometry3::Identity(), use_P, use_Q, settings_.tracking, support_normal);
+      // Two rounds of reassignment: each point to the motion that carries it closer to the other
+      // view's surface (point to plane), then both tracked again from their estimates.
+      const auto residual = [&](const Eigen::Vector3f& p, const Eigen::Isometry3f& M, const solvers::ProjectiveTarget& target) {
+        if (!p.allFinite() || !target.find(M * p, 4.0f * d, hit)) return std::numeric_limits<float>::infinity();
+        return hit.normal.allFinite() ? std::abs(hit.normal.dot(M * p - hit.point)) : (M * p - hit.point).norm();
+      };
+      for (int round = 0; round < 2 && a.status == TrackingStatus::kOk && b.status == TrackingStatus::kOk; ++round) {
+        const Eigen::Isometry3f Ta = a.T_motion.cast<float>(), Tb = b.T_motion.cast<float>();
+        const Eigen::Isometry3f Ta_inverse = Ta.inverse(), Tb_inverse = Tb.inverse();
+        std::vector<std::uint32_t> am, ap, bm, bp;
+        for (const std::uint32_t i : minus)
+          (residual(P.cloud.points[i], Ta, in_Q) <= residual(P.cloud.points[i], Tb, in_Q) ? am : bm).push_back(i);
+        for (const std::uint32_t i : plus)
+          (residual(Q.cloud.points[i], Ta_inverse, in_P) <= residual(Q.cloud.points[i], Tb_inverse, in_P) ? ap : bp).push_back(i);
+        if (am.size() < enough || bm.size() < enough) break;
+        TrackingResult a2 = trackMotion(P, Q, am, ap, a.T_motion, use_P, use_Q, settings_.tracking, support_normal);
+        TrackingResult b2 = trackMotion(P, Q, bm, bp, b.T_motion, use_P, use_Q, settings_.tracking, support_normal);
+        if (a2.status != TrackingStatus::kOk || b2.status != TrackingStatus::kOk) break;
+        a = std::move(a2), b = std::move(b2);
+        a_minus = std::move(am), a_plus = std::move(ap), b_minus = std::move(bm), b_plus = std::move(bp);
+      }
+      const Isometry3 between = a.T_motion.inverse() * b.T_motion;
+      const bool differ = between.translation().norm() > 0.005 || Eigen::AngleAxisd(between.linear()).angle() > 2.0 * M_PI / 180.0;
+      if (a.status == TrackingStatus::kOk && b.status == TrackingStatus::kOk && differ) {
+        if (b_minus.size() > a_minus.size()) std::swap(a, b), std::swap(a_minus, b_minus), std::swap(a_plus, b_plus);
+        report.tracking = std::move(a);
+        minus = std::move(a_minus), plus = std::move(a_plus);
+        other_minus = std::move(b_minus), other_plus = std::move(b_plus);
+        other_tracking = std::move(b);
+      }
+    }
+  }
   report.seconds_tracking = seconds(t);
 
   // 5. The model (thesis Eq. 3.2); every other model stood still. Change-set points on the support
@@ -459,6 +522,8 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     };
     above(minus, P);
     above(plus, Q);
+    above(other_minus, P);
+    above(other_plus, Q);
   }
   ModelTransition transition;
   transition.from_state = n;
@@ -476,6 +541,25 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   for (size_t m = 0; m < models_.size(); ++m)
     if (static_cast<int>(m) != moved) models_[m].addStillState();
   moved_model_.push_back(moved);
+  if (!other_minus.empty()) {  // the second object of a split (4b), a model of its own
+    ObjectModel second("o" + std::to_string(next_id_++), 0, settings_.model);
+    for (int st = 0; st < n; ++st) second.addStillState();  // it stood still until now
+    ModelTransition tr;
+    tr.from_state = n;
+    tr.T_motion = other_tracking.T_motion;
+    tr.tracked = true;
+    tr.minus = pick(P.cloud.points, other_minus);
+    tr.plus = pick(Q.cloud.points, other_plus);
+    const std::vector<Eigen::Vector3f> mn = pick(P.normals, other_minus), pn = pick(Q.normals, other_plus);
+    const std::vector<Rgb8> mc = P.cloud.colors.empty() ? std::vector<Rgb8>{} : pick(P.cloud.colors, other_minus);
+    const std::vector<Rgb8> pc = Q.cloud.colors.empty() ? std::vector<Rgb8>{} : pick(Q.cloud.colors, other_plus);
+    tr.minus_pixels = std::move(other_minus);
+    tr.plus_pixels = std::move(other_plus);
+    second.addTransition(std::move(tr), mn, pn, mc, pc);
+    report.split_model = second.id();
+    report.split_tracking = std::move(other_tracking);
+    models_.push_back(std::move(second));
+  }
   report.outcome = StepOutcome::kMoved;
   report.seconds_model = seconds(t);
   report.seconds_total = seconds(t0);

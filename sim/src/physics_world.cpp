@@ -361,6 +361,7 @@ PushOutcome PhysicsWorld::execute(const PushAction& action) {
 
   if (r.blocked) {
     outcome.status = PushStatus::kBlocked;
+    outcome.landed = landed_on_something;
     outcome.detail = landed_on_something ? "the fingers landed on something on the way down"
                                          : "the gripper stopped: the push force limit was reached";
   } else if (r.touched_static) {

@@ -87,6 +87,7 @@ ExecutionReport SimulatedRobot::execute(const PushAction& action) {
   ExecutionReport report;
   report.status = outcome.status;
   report.detail = outcome.detail;
+  report.landed = outcome.landed;
   if (timestep != settings_.physics.timestep) {
     report.detail += (report.detail.empty() ? "" : "; ") + std::string("simulated again with a ") +
                      std::to_string(timestep * 1e3) + " ms step (MuJoCo diverged at the default)";

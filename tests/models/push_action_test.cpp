@@ -464,6 +464,18 @@ TEST(ActionsFile, CaptureActionMappingRoundTrips) {
   const CaptureAction r = toCaptureAction(sampleActions()[1], 0);
   EXPECT_NEAR(r.numbers.at("angle_deg").at(0), -33.3, 1e-12);
   EXPECT_EQ(r.numbers.count("direction"), 0u);
+  // A push whose fingers landed on something coming down keeps that in the capture.
+  PushAction landed = sampleActions()[0];
+  landed.executed = true;
+  landed.status = PushStatus::kBlocked;
+  landed.landed = true;
+  const CaptureAction l = toCaptureAction(landed, 1);
+  EXPECT_EQ(l.text.at("landed"), "true");
+  EXPECT_TRUE(fromCaptureAction(l).landed);
+  EXPECT_EQ(toCaptureAction(sampleActions()[0], 0).text.count("landed"), 0u);
+  CaptureAction bad = l;
+  bad.text["landed"] = "maybe";
+  EXPECT_NE(test::inputError([&] { fromCaptureAction(bad); }).find("'landed' must be true or false"), std::string::npos);
 }
 
 TEST(ActionsFile, CaptureWriteReadRoundTripGivesTheSameActions) {

@@ -44,15 +44,19 @@ struct ExploreLoopSettings {
   int frames = 5;                  // static frames sensed per state (thesis Sec. 3.3)
   int max_pushes = 16;             // per object, the initial push included
   int max_objects = 20;            // objects explored at most (a guard against a loop that never ends)
-  int max_stuck_pushes = 2;        // consecutive pushes that moved nothing, were not tracked or could
-                                   // not be planned end the object ("stuck")
+  int max_stuck_pushes = 2;        // consecutive plans whose pushes moved nothing tracked end the object
+                                   // ("stuck") ...
+  int max_landings = 4;            // ... not counting up to this many whose fingers landed on the object
+                                   // (the footprint then grows by where they landed)
   // The stopping rule (thesis Ch. 5: until the object is fully known). Either test ends an object;
   // a non-positive value turns that test off.
   double stop_rotation_deg = 360.0;  // cumulative perceived rotation about the support's normal
   int growth_window = 3;             // pushes ...
   double min_growth = 0.02;          // ... over which the model must grow by more than this fraction
-  double known_overlap = 0.3;        // a candidate this much on a known model's projected mask is that model
+  double known_overlap = 0.3;        // a candidate this much on the projected mask of a model explored (or
+                                     // found not movable) is that model
   double tried_distance = 0.03;      // m: a candidate this close to one that could not be pushed is it
+  int min_model_points = 300;        // a model split off by a push (tracking.split_motions) is explored when this large
   std::string validate() const;
 };
 

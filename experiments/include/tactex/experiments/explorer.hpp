@@ -48,6 +48,7 @@ struct ExploreStep {
   PushAction action;               // world frame, as planned
   bool executed = false;
   std::string status;              // the arm's status, or why the push was not executed
+  std::string detail;              // the arm's detail (e.g. what blocked it)
   PlanarMotion planned;            // what the planner meant the object to do (initial: the push's length)
   PlanarMotion perceived;          // tracking's estimate (world frame), when tracked
   bool tracked = false;

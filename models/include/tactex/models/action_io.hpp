@@ -35,7 +35,8 @@ void checkActions(const std::vector<PushAction>& actions, const Scene& scene, co
 /// The action as a capture action after state `after_state`. type: "translate" | "rotate" |
 /// "waypoints"; numbers: contact, direction, distance (translate), center, contact, angle_deg
 /// (rotate, degrees), waypoints (x, y, yaw per waypoint, flattened), height, and after execution
-/// gripper_path (flattened like waypoints); text: target (when set), status (when executed).
+/// gripper_path (flattened like waypoints); text: target (when set), status (when executed),
+/// landed ("true", when the fingers met something coming down).
 CaptureAction toCaptureAction(const PushAction& action, int after_state);
 
 /// The inverse of toCaptureAction. Throws InputError "action after state N: problem" on an

@@ -39,6 +39,7 @@ struct PushAction {
   // Filled in after execution.
   bool executed = false;
   PushStatus status = PushStatus::kOk;
+  bool landed = false;                  // kBlocked coming down: the fingers met something where they came down
   std::vector<GripperWaypoint> gripper_path;  // where the gripper actually went
 };
 

@@ -43,6 +43,8 @@ struct ExecutionReport {
   PushStatus status = PushStatus::kOk;   // kBlocked: the fingers stalled; kTouchedStatic: a fixed
                                          // obstacle was felt; kTipped / kOffTable where the arm can tell
   std::string detail;
+  bool landed = false;                   // kBlocked coming down: something stands where the fingers
+                                         // were to come down (the arm felt it before the push began)
   std::vector<GripperWaypoint> gripper_path;  // where the gripper went
   double seconds = 0.0;                  // of the arm's motion (simulated or real time)
 };

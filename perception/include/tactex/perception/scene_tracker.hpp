@@ -44,6 +44,9 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   double free_space_margin = 0.01;  // m, at least; tau(z) of the change sets when larger
   double free_space_lateral = 0.006;  // m: a model this far off (drift) does not count along its silhouette
   int free_space_min_points = 100;  // models with fewer points are not tested
+  bool split_motions = false;  // a new model whose change sets no single motion explains is tried as two
+  double split_distance = 0.005;  // m: change-set points the estimate carries this close to the other view
+                                  // are the first object, the rest the second (see SceneTracker::step)
   double model_support_margin = 0.004;  // m: change-set points this close to the plane are not added to the
                                        // model (the table at the object's foot: mixed pixels, noise); 0 off
   bool relocalize = true;  // an inconsistent or unconverged motion is recovered, when it can be, by
@@ -71,6 +74,8 @@ struct StepReport {
   double tilt_deg = 0.0;              // angle by which the motion turns the support's normal
   double free_space = 0.0;            // fraction of the moved model's points the new view sees through (-1: not tested)
   bool relocalized = false;           // the motion came from registering the whole model (recovery)
+  std::string split_model;            // two objects moved: the second's new model ("" none) ...
+  TrackingResult split_tracking;      // ... and its motion
   double seconds_change_sets = 0.0, seconds_tracking = 0.0, seconds_model = 0.0, seconds_total = 0.0;
 };
 

@@ -36,6 +36,7 @@ struct PhysicsSettings {
 struct PushOutcome {
   PushStatus status = PushStatus::kOk;
   std::string detail;                          // e.g. which object tipped
+  bool landed = false;                         // kBlocked on the way down: the fingers met something there
   std::vector<GripperWaypoint> gripper_path;  // where the gripper went while pushing
   std::vector<Isometry3> poses_before, poses_after;
   double simulated_seconds = 0.0;  // of the run that counts (the last, when a push is re-run)
