@@ -230,6 +230,8 @@ int main(int argc, char** argv) {
                   << (o.movable ? "movable" : "not movable") << ", " << o.pushes << " push(es), stop " << o.stop_reason;
         if (std::isfinite(o.recall))
           std::cout << "; recall " << o.recall << ", false positives " << o.false_positive_rate << ", IoU " << o.iou;
+        if (std::isfinite(o.recall_grabcut))
+          std::cout << " (GrabCut: " << o.recall_grabcut << ", " << o.false_positive_rate_grabcut << ")";
         if (std::isfinite(o.chamfer_mean_m))
           std::cout << "; Chamfer " << o.chamfer_mean_m * 1e3 << " mm (p95 " << o.chamfer_p95_m * 1e3 << "), completeness " << o.completeness;
         std::cout << "\n";

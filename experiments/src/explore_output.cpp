@@ -220,6 +220,15 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
             perception::scoreMask(final_mask.mask, truth.instance[static_cast<size_t>(last)], matched->mask_value);
         score.recall = s.recall, score.false_positive_rate = s.false_positive_rate, score.iou = s.iou;
         oj["segmentation"] = scoresJson(s);
+        // The thesis's Sec. 5.2.2 suggestion, reported beside: the projected mask refined by GrabCut on
+        // the colour image, seeded from it.
+        const perception::Observation& view = tracker.observations()[static_cast<size_t>(last)];
+        if (!view.frame.color.empty() && final_mask.pixels > 0) {
+          const perception::MaskScores g = perception::scoreMask(perception::refineWithGrabCut(final_mask.mask, view.frame.color),
+                                                                 truth.instance[static_cast<size_t>(last)], matched->mask_value);
+          oj["segmentation_grabcut"] = scoresJson(g);
+          score.recall_grabcut = g.recall, score.false_positive_rate_grabcut = g.false_positive_rate;
+        }
         size_t labelled = 0, correct = 0;
         for (int s2 = 0; s2 < states; ++s2) {
           const perception::MaskScores p =

@@ -34,6 +34,7 @@ struct ObjectScore {
   std::string stop_reason;
   int pushes = 0;
   double recall = NAN, false_positive_rate = NAN, iou = NAN;
+  double recall_grabcut = NAN, false_positive_rate_grabcut = NAN;  // the last mask refined by GrabCut
   double chamfer_mean_m = NAN, chamfer_p95_m = NAN, completeness = NAN;
   size_t points = 0;
 };
