@@ -73,6 +73,8 @@ tracking:
   relocalize: true
   relocalize_max_free_space: 0.03
   split_distance: 0.005
+  split_min_explained: 0.7
+  split_min_gain: 0.2
   split_motions: false
   support_margin: 0.008
 

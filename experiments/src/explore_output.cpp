@@ -358,6 +358,8 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
         tj["tracking"] = {{"status", perception::toString(r.tracking.status)}, {"fitness", r.tracking.fitness},
                           {"inlier_rmse_m", r.tracking.inlier_rmse}, {"iterations", r.tracking.iterations},
                           {"free_space", r.free_space}, {"relocalized", r.relocalized}};
+        if (r.split_explained[0] >= 0.0)
+          tj["split"] = {{"explained_one", r.split_explained[0]}, {"explained_two", r.split_explained[1]}, {"model", r.split_model}};
         if (st.tracked) tj["perceived"] = motionJson(st.perceived);
       }
       if (step_records[k].contains("executed") && step_records[k]["executed"].is_object()) tj["true_motion"] = step_records[k]["executed"];

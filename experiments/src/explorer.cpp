@@ -405,6 +405,20 @@ class Explorer {
       if (o.id.empty()) tried_.push_back(c.centroid);  // no model was made of it: remember where it stands
       return addObject(std::move(o), std::move(step));
     }
+    // The push moved a model explored before (its candidate looked unknown: the model had restarted
+    // small after an untracked push): that object's exploration goes on, in its own entry.
+    for (size_t k = 0; k < result_.objects.size(); ++k) {
+      ExploredObject& earlier = result_.objects[k];
+      if (earlier.id.empty() || earlier.id != o.id) continue;
+      step.object = static_cast<int>(k);
+      account(earlier, step);
+      record(std::move(step));
+      if (stopRule(earlier)) {  // its budget is spent: this candidate is not to be tried again
+        tried_.push_back(c.centroid);
+        return;
+      }
+      return followModel(static_cast<int>(k));
+    }
     account(o, step);
     if (!step.report.split_model.empty()) split_models_.push_back(step.report.split_model);
     if (!step.report.split_model.empty())

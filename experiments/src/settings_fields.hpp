@@ -143,6 +143,8 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.value("model_support_margin", s.model_support_margin);
   v.value("split_motions", s.split_motions);
   v.value("split_distance", s.split_distance);
+  v.value("split_min_explained", s.split_min_explained);
+  v.value("split_min_gain", s.split_min_gain);
   v.value("relocalize", s.relocalize);
   v.value("relocalize_max_free_space", s.relocalize_max_free_space);
 }

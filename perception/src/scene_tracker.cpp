@@ -29,6 +29,8 @@ std::string SceneTrackerSettings::validate() const {
   if (!(relocalize_max_free_space >= 0.0)) return "relocalize_max_free_space must be >= 0";
   if (!(model_support_margin >= 0.0)) return "model_support_margin must be >= 0";
   if (!(split_distance > 0.0)) return "split_distance must be positive";
+  if (!(split_min_explained >= 0.0 && split_min_explained <= 1.0 && split_min_gain >= 0.0))
+    return "split_min_explained must be in [0, 1] and split_min_gain >= 0";
   return "";
 }
 
@@ -498,7 +500,26 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
       }
       const Isometry3 between = a.T_motion.inverse() * b.T_motion;
       const bool differ = between.translation().norm() > 0.005 || Eigen::AngleAxisd(between.linear()).angle() > 2.0 * M_PI / 180.0;
-      if (a.status == TrackingStatus::kOk && b.status == TrackingStatus::kOk && differ) {
+      // Two motions must explain the change sets clearly better than the one: the share of C- (and
+      // C+) points either carries onto the other view's surface against the single estimate's.
+      const auto explained = [&](const std::vector<Eigen::Isometry3f>& motions) {
+        size_t good = 0, total = 0;
+        for (const std::uint32_t i : minus) {
+          float best = std::numeric_limits<float>::infinity();
+          for (const Eigen::Isometry3f& M : motions) best = std::min(best, residual(P.cloud.points[i], M, in_Q));
+          good += best < 0.5f * d, ++total;
+        }
+        for (const std::uint32_t i : plus) {
+          float best = std::numeric_limits<float>::infinity();
+          for (const Eigen::Isometry3f& M : motions) best = std::min(best, residual(Q.cloud.points[i], M.inverse(), in_P));
+          good += best < 0.5f * d, ++total;
+        }
+        return total ? static_cast<double>(good) / static_cast<double>(total) : 0.0;
+      };
+      const double one = explained({T}), two = explained({a.T_motion.cast<float>(), b.T_motion.cast<float>()});
+      report.split_explained = {one, two};
+      const bool better = two >= settings_.split_min_explained && two >= one + settings_.split_min_gain;
+      if (a.status == TrackingStatus::kOk && b.status == TrackingStatus::kOk && differ && better) {
         if (b_minus.size() > a_minus.size()) std::swap(a, b), std::swap(a_minus, b_minus), std::swap(a_plus, b_plus);
         report.tracking = std::move(a);
         minus = std::move(a_minus), plus = std::move(a_plus);

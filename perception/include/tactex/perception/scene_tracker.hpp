@@ -10,6 +10,7 @@
 #include <tactex/perception/support_plane.hpp>
 #include <tactex/perception/tracking.hpp>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,7 +47,9 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   int free_space_min_points = 100;  // models with fewer points are not tested
   bool split_motions = false;  // a new model whose change sets no single motion explains is tried as two
   double split_distance = 0.005;  // m: change-set points the estimate carries this close to the other view
-                                  // are the first object, the rest the second (see SceneTracker::step)
+                                  // are the first object, the rest the second (see SceneTracker::step);
+  double split_min_explained = 0.7;  // the two motions must carry this share of the change-set points onto
+  double split_min_gain = 0.2;       // the other view's surface, and this much more than the one motion
   double model_support_margin = 0.004;  // m: change-set points this close to the plane are not added to the
                                        // model (the table at the object's foot: mixed pixels, noise); 0 off
   bool relocalize = true;  // an inconsistent or unconverged motion is recovered, when it can be, by
@@ -76,6 +79,7 @@ struct StepReport {
   bool relocalized = false;           // the motion came from registering the whole model (recovery)
   std::string split_model;            // two objects moved: the second's new model ("" none) ...
   TrackingResult split_tracking;      // ... and its motion
+  std::array<double, 2> split_explained{{-1.0, -1.0}};  // tried: share of change-set points one / two motions explain
   double seconds_change_sets = 0.0, seconds_tracking = 0.0, seconds_model = 0.0, seconds_total = 0.0;
 };
 
