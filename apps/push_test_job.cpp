@@ -5,7 +5,7 @@
 #include <tactex/models/image_io.hpp>
 #include <tactex/planning/astar.hpp>
 #include <tactex/planning/nlopt_planner.hpp>
-#include <tactex/sim/physics.hpp>
+#include <tactex/sim/simulated_robot.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -99,7 +99,9 @@ namespace {
 
 /// The planned pushes of every movable object of one scene, appended to `summary`.
 void pushScene(const Scene& scene, const PushTestOptions& options, std::mt19937_64& rng, PushTestSummary& summary) {
-  auto world = std::make_unique<sim::PhysicsWorld>(scene);
+  // The simulated robot re-runs a push MuJoCo diverges on with a smaller time step, and undoes it
+  // when that fails too (simulated_robot.hpp).
+  sim::SimulatedRobot world(scene);
   planning::PushGeometrySettings geometry;
   geometry.finger_radius = scene.robot.gripper.finger_radius;
   geometry.finger_gap = scene.robot.gripper.finger_gap;
@@ -110,14 +112,14 @@ void pushScene(const Scene& scene, const PushTestOptions& options, std::mt19937_
     const SceneObject& object = scene.objects[target];
     if (object.is_static) continue;
     // Push heights as the scripted pushes use: a third of the object's height, within 1.5-5 cm.
-    const Isometry3 T_world_object = world->objectPoses()[target];
+    const Isometry3 T_world_object = world.objectPoses()[target];
     double top = 0.0;
     for (const Eigen::Vector3f& v : object.mesh.vertices) top = std::max(top, (T_world_object * v.cast<double>()).z());
     geometry.height = std::clamp(0.35 * top, 0.015, 0.05);
     bool failed = false;  // the simulation diverged on this object: on to the next
     for (int round = 0; round < options.pushes && !failed; ++round) {
       const auto t0 = std::chrono::steady_clock::now();
-      std::vector<Isometry3> poses = world->objectPoses();
+      std::vector<Isometry3> poses = world.objectPoses();
       const planning::PlanningProblem problem = problemFor(scene, poses, target, rng, options.sample_spacing);
       PushRecord base;
       base.object = object.id;
@@ -145,7 +147,7 @@ void pushScene(const Scene& scene, const PushTestOptions& options, std::mt19937_
       for (const char* type : {"translate", "rotate"}) {
         PushRecord r = base;
         r.type = type;
-        poses = world->objectPoses();
+        poses = world.objectPoses();
         const bool translate = std::string(type) == "translate";
         // The problem where the object now stands (after the translation, for the rotation).
         const planning::PlanningProblem here =
@@ -191,39 +193,33 @@ void pushScene(const Scene& scene, const PushTestOptions& options, std::mt19937_
           continue;
         }
         const auto tp = std::chrono::steady_clock::now();
-        sim::PushOutcome outcome;
+        ExecutionReport outcome;
+        const std::vector<Isometry3> before = world.objectPoses();
         try {
-          outcome = world->execute(action);
-          // A push that flings its object (over half a metre) is the same instability, undetected
-          // by MuJoCo's warnings.
-          const Vec3 before = outcome.poses_before[target].translation(), after = outcome.poses_after[target].translation();
-          if ((after - before).norm() > 0.5)
-            throw std::runtime_error("the simulation flung '" + object.id + "' " + std::to_string((after - before).norm()) + " m");
+          outcome = world.execute(action);
         } catch (const std::runtime_error& e) {
-          // MuJoCo diverged (a known instability with the tall box, see notebooks_docs/planning.md):
-          // this push is recorded as failed, the world is rebuilt with every object where it stood
-          // before the push, and the run goes on with the next object.
+          // MuJoCo diverged even with a smaller step (a known instability with the tall box, see
+          // notebooks_docs/planning.md): recorded as failed; the robot has undone the push, and the
+          // run goes on with the next object.
           summary.seconds_physics += seconds(tp);
-          r.status = std::string("simulation failed: ") + e.what();
+          r.status = e.what();
           summary.pushes.push_back(r);
           ++summary.simulation_failures;
           std::cout << "  " << object.id << " push " << round + 1 << " " << type << ": " << r.status << "\n";
-          Scene restart = scene;
-          for (size_t i = 0; i < restart.objects.size(); ++i) restart.objects[i].T_world_object = poses[i];
-          world = std::make_unique<sim::PhysicsWorld>(restart);
           failed = true;
           break;
         }
+        const std::vector<Isometry3> after = world.objectPoses();
         summary.seconds_physics += seconds(tp);
         r.executed = true;
         ++summary.executed;
         r.status = toString(outcome.status);
         if (outcome.status == PushStatus::kTouchedStatic) ++summary.collisions;
         // The footprint's centre carried by the true motion.
-        const Isometry3 motion = outcome.poses_after[target] * outcome.poses_before[target].inverse();
+        const Isometry3 motion = after[target] * before[target].inverse();
         const Vec3 c0(now.centre.x(), now.centre.y(), 0.0);
         const Vec2 moved = (motion * c0 - c0).head<2>();
-        const double turn = std::remainder(yawOf(outcome.poses_after[target]) - yawOf(outcome.poses_before[target]), 2 * M_PI);
+        const double turn = std::remainder(yawOf(after[target]) - yawOf(before[target]), 2 * M_PI);
         r.executed_m = moved.norm();
         r.executed_deg = turn / kDeg;
         if (translate) {
