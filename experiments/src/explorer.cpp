@@ -323,7 +323,7 @@ class Explorer {
       result_.warnings.push_back("the push after state " + std::to_string(step.from_state) + " aimed at " + o.id + " moved " +
                                  step.moved_model);
     const perception::ObjectModel* m = model(o.id);
-    o.model_sizes.push_back(m ? m->size() : 0);
+    if (!step.action.landed) o.model_sizes.push_back(m ? m->size() : 0);  // a landing saw nothing new: not in the growth window
     if (step.moved_model != o.id || !step.tracked) return false;
     const Vec3 c(step.footprint_centre.x(), step.footprint_centre.y(), result_.T_world_plane.translation().z());
     step.perceived = planarMotion(step.report.tracking.T_motion, camera_.T_world_camera, c);
