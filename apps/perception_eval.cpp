@@ -2,6 +2,7 @@
 
 #include "capture_job.hpp"
 
+#include <tactex/models/statistics.hpp>
 #include <tactex/models/error.hpp>
 #include <tactex/models/footprint.hpp>
 #include <tactex/models/preview.hpp>
@@ -67,12 +68,6 @@ Scene randomArrangement(const Scene& base, int count, std::mt19937_64& rng) {
     if (static_cast<int>(scene.objects.size()) == count) return scene;
   }
   throw InputError("eval-perception: cannot place " + std::to_string(count) + " objects apart on the table");
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "push_test_job.hpp"
 
+#include <tactex/models/statistics.hpp>
 #include <tactex/models/error.hpp>
 #include <tactex/models/footprint.hpp>
 #include <tactex/models/image_io.hpp>
@@ -46,28 +47,9 @@ double yawOf(const Isometry3& T) { return std::atan2(T.linear()(1, 0), T.linear(
 /// projected on the table (world xy: the plane frame of a table at z = 0).
 std::vector<Vec2> oraclePoints(const SceneObject& object, const Isometry3& T_world_object, const Vec3& camera,
                                double spacing, std::mt19937_64& rng) {
+  const auto facing = [&](const Vec3& a, const Vec3&, const Vec3&, const Vec3& n) { return n.dot(camera - a) > 0.0; };
   std::vector<Vec2> out;
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const TriangleMesh& mesh = object.mesh;
-  for (const auto& t : mesh.triangles) {
-    const Vec3 a = T_world_object * mesh.vertices[t[0]].cast<double>();
-    const Vec3 b = T_world_object * mesh.vertices[t[1]].cast<double>();
-    const Vec3 c = T_world_object * mesh.vertices[t[2]].cast<double>();
-    const Vec3 n = (b - a).cross(c - a);
-    const double area = 0.5 * n.norm();
-    if (!(area > 0.0) || n.dot(camera - a) <= 0.0) continue;  // facing away from the camera
-    const double expected = area / (spacing * spacing);
-    int count = static_cast<int>(expected);
-    if (u(rng) < expected - count) ++count;
-    for (int k = 0; k < count; ++k) {
-      double s = u(rng), r = u(rng);
-      if (s + r > 1.0) {
-        s = 1.0 - s;
-        r = 1.0 - r;
-      }
-      out.push_back((a + s * (b - a) + r * (c - a)).head<2>());
-    }
-  }
+  for (const Vec3& p : sampleSurface(object.mesh, T_world_object, spacing, rng, facing)) out.push_back(p.head<2>());
   return out;
 }
 
@@ -82,13 +64,6 @@ planning::PlanningProblem problemFor(const Scene& scene, const std::vector<Isome
   p.table = {{-half.x(), -half.y()}, {half.x(), -half.y()}, {half.x(), half.y()}, {-half.x(), half.y()}};
   p.reach = {scene.robot.base, scene.robot.reach_min, scene.robot.reach_max};
   return p;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }

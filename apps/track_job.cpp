@@ -44,15 +44,6 @@ json scoresJson(const perception::MaskScores& s) {
           {"iou", s.iou}, {"truth_pixels", s.truth_pixels}, {"labelled_pixels", s.labelled_pixels}};
 }
 
-void tint(Image<Rgb8>& image, const Image<std::uint8_t>& mask, Rgb8 c, double alpha) {
-  for (size_t i = 0; i < image.size(); ++i) {
-    if (!mask.data[i]) continue;
-    Rgb8& p = image.data[i];
-    auto mix = [alpha](std::uint8_t a, std::uint8_t b) { return static_cast<std::uint8_t>(std::lround((1 - alpha) * a + alpha * b)); };
-    p = Rgb8{mix(p.r, c.r), mix(p.g, c.g), mix(p.b, c.b)};
-  }
-}
-
 Image<Rgb8> picture(const Observation& o) { return o.frame.color.empty() ? depthPreview(o.frame) : o.frame.color; }
 
 /// Ground truth of one state, read only to score.
@@ -251,8 +242,8 @@ TrackSummary trackCapture(const TrackOptions& options, const Scene* scene) {
         for (const perception::ObjectModel& m : models)
           for (const perception::ModelTransition& t : m.transitions())
             if (t.from_state == r.from_state) {
-              tint(old_view, perception::pixelMask(old_view.width, old_view.height, t.minus_pixels), Rgb8{30, 60, 255}, 0.8);
-              tint(new_view, perception::pixelMask(new_view.width, new_view.height, t.plus_pixels), Rgb8{255, 30, 30}, 0.8);
+              tintMask(old_view, perception::pixelMask(old_view.width, old_view.height, t.minus_pixels), Rgb8{30, 60, 255}, 0.8);
+              tintMask(new_view, perception::pixelMask(new_view.width, new_view.height, t.plus_pixels), Rgb8{255, 30, 30}, 0.8);
             }
         drawText(old_view, "state " + std::to_string(r.from_state) + ": disappearing (C-)", 8, 20);
         drawText(new_view, "state " + std::to_string(r.from_state + 1) + ": appearing (C+)", 8, 20);

@@ -4,6 +4,7 @@
 #include "scripted_pushes.hpp"
 #include "track_job.hpp"
 
+#include <tactex/models/statistics.hpp>
 #include <tactex/models/capture.hpp>
 #include <tactex/models/error.hpp>
 #include <tactex/models/scene_io.hpp>
@@ -41,19 +42,6 @@ struct Tally {
   size_t partial_labelled = 0, partial_correct = 0, partial_truth = 0;
   size_t partial_labelled_color = 0, partial_correct_color = 0, partial_truth_color = 0;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
-}
 
 double ratio(size_t a, size_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : NAN; }
 

@@ -1,5 +1,6 @@
 #include "explore_report.hpp"
 
+#include <tactex/models/statistics.hpp>
 #include <tactex/experiments/explore_output.hpp>
 #include <tactex/models/capture.hpp>
 #include <tactex/models/error.hpp>
@@ -33,19 +34,6 @@ constexpr double kChamferCap = 0.05;             // m: model points farther from
 
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(std::floor(q * static_cast<double>(v.size()))))];
-}
-
 double yawOf(const Isometry3& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
 
 json motionJson(const PlanarMotion& m) { return {{"dx_m", m.dx}, {"dy_m", m.dy}, {"dtheta_deg", m.dtheta * kDeg}}; }
@@ -54,30 +42,18 @@ json scoresJson(const perception::MaskScores& s) {
   return {{"recall", s.recall}, {"false_positive_rate", s.false_positive_rate}, {"iou", s.iou}};
 }
 
-/// Area-weighted samples of a posed mesh's surface about `spacing` apart (seeded: deterministic);
-/// faces resting on the table (facing down, within 5 mm of z = 0) are left out with `skip_resting`.
+/// Samples of a posed mesh's surface about `spacing` apart (seeded: deterministic); faces resting on
+/// the table (facing down, within 5 mm of z = 0) are left out with `skip_resting`.
 std::vector<Eigen::Vector3f> surfaceSamples(const TriangleMesh& mesh, const Isometry3& T_world_object, double spacing,
                                             bool skip_resting) {
   std::mt19937_64 rng(0);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto exposed = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n) {
+    return !(n.z() < -0.9 * n.norm() && std::max({a.z(), b.z(), c.z()}) < 0.005);
+  };
   std::vector<Eigen::Vector3f> out;
-  for (const auto& t : mesh.triangles) {
-    const Vec3 a = T_world_object * mesh.vertices[t[0]].cast<double>();
-    const Vec3 b = T_world_object * mesh.vertices[t[1]].cast<double>();
-    const Vec3 c = T_world_object * mesh.vertices[t[2]].cast<double>();
-    const Vec3 n = (b - a).cross(c - a);
-    const double area = 0.5 * n.norm();
-    if (!(area > 0.0)) continue;
-    if (skip_resting && n.z() < -0.9 * n.norm() && std::max({a.z(), b.z(), c.z()}) < 0.005) continue;
-    const double expected = area / (spacing * spacing);
-    int count = static_cast<int>(expected);
-    if (u(rng) < expected - count) ++count;
-    for (int k = 0; k < count; ++k) {
-      double s = u(rng), r = u(rng);
-      if (s + r > 1.0) s = 1.0 - s, r = 1.0 - r;
-      out.push_back((a + s * (b - a) + r * (c - a)).cast<float>());
-    }
-  }
+  for (const Vec3& p : sampleSurface(mesh, T_world_object, spacing, rng,
+                                     skip_resting ? std::function<bool(const Vec3&, const Vec3&, const Vec3&, const Vec3&)>(exposed) : nullptr))
+    out.push_back(p.cast<float>());
   return out;
 }
 
@@ -95,15 +71,6 @@ void writeMaskPng(const Image<std::uint8_t>& mask, const std::string& path) {
   std::vector<std::uint8_t> png;
   if (!cv::imencode(".png", m, png)) throw InputError(path, "cannot encode the mask");
   writeFileAtomically(path, [&](std::ostream& out) { out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size())); });
-}
-
-void tint(Image<Rgb8>& image, const Image<std::uint8_t>& mask, Rgb8 c, double alpha) {
-  for (size_t i = 0; i < image.size(); ++i) {
-    if (!mask.data[i]) continue;
-    Rgb8& p = image.data[i];
-    auto mix = [alpha](std::uint8_t a, std::uint8_t b) { return static_cast<std::uint8_t>(std::lround((1 - alpha) * a + alpha * b)); };
-    p = Rgb8{mix(p.r, c.r), mix(p.g, c.g), mix(p.b, c.b)};
-  }
 }
 
 }  // namespace
@@ -382,8 +349,8 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
       Image<Rgb8> before = picture(st.from_state), after = picture(st.from_state + 1);
       const int W = before.width, H = before.height;
       const perception::StepReport& r = st.report;
-      tint(before, perception::pixelMask(W, H, r.change_sets.minus), Rgb8{30, 60, 255}, 0.8);
-      tint(after, perception::pixelMask(W, H, r.change_sets.plus), Rgb8{255, 30, 30}, 0.8);
+      tintMask(before, perception::pixelMask(W, H, r.change_sets.minus), Rgb8{30, 60, 255}, 0.8);
+      tintMask(after, perception::pixelMask(W, H, r.change_sets.plus), Rgb8{255, 30, 30}, 0.8);
       // The push as planned, projected into the old view.
       const PinholeCamera cam{tracker.observations().front().intrinsics, T_wc};
       const std::vector<GripperWaypoint> path = gripperWaypoints(st.action, 0.0, 0.01);

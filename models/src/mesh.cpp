@@ -1,5 +1,7 @@
 #include <tactex/models/mesh.hpp>
 
+#include <stdexcept>
+
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -298,6 +300,31 @@ MugGeometry makeMug(double radius, double height, double wall, bool handle, int 
       mug.convex_pieces.push_back(tube({centres[k], centres[k + 1]}, Eigen::Vector3d::UnitY(), thickness, 12));
   }
   return mug;
+}
+
+std::vector<Eigen::Vector3d> sampleSurface(
+    const TriangleMesh& mesh, const Eigen::Isometry3d& T, double spacing, std::mt19937_64& rng,
+    const std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d&)>& keep) {
+  if (!(spacing > 0.0)) throw std::invalid_argument("sampleSurface: spacing must be positive");
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d a = T * mesh.vertices[t[0]].cast<double>();
+    const Eigen::Vector3d b = T * mesh.vertices[t[1]].cast<double>();
+    const Eigen::Vector3d c = T * mesh.vertices[t[2]].cast<double>();
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const double area = 0.5 * n.norm();
+    if (!(area > 0.0) || (keep && !keep(a, b, c, n))) continue;
+    const double expected = area / (spacing * spacing);
+    int count = static_cast<int>(expected);
+    if (u(rng) < expected - count) ++count;
+    for (int k = 0; k < count; ++k) {
+      double s = u(rng), r = u(rng);
+      if (s + r > 1.0) s = 1.0 - s, r = 1.0 - r;
+      out.push_back(a + s * (b - a) + r * (c - a));
+    }
+  }
+  return out;
 }
 
 }  // namespace tactex

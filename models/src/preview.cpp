@@ -148,6 +148,16 @@ Rgb8 instanceColor(std::uint16_t mask_value) {
   return kPalette[(mask_value + n - 1) % n];
 }
 
+void tintMask(Image<Rgb8>& image, const Image<std::uint8_t>& mask, Rgb8 c, double alpha) {
+  if (!mask.sameSize(image.width, image.height)) throw std::invalid_argument("tintMask: the mask differs in size");
+  const auto mix = [alpha](std::uint8_t a, std::uint8_t b) { return static_cast<std::uint8_t>(std::lround((1 - alpha) * a + alpha * b)); };
+  for (size_t i = 0; i < image.size(); ++i) {
+    if (!mask.data[i]) continue;
+    Rgb8& p = image.data[i];
+    p = Rgb8{mix(p.r, c.r), mix(p.g, c.g), mix(p.b, c.b)};
+  }
+}
+
 Image<Rgb8> maskOverlay(const Image<Rgb8>& color, const Image<std::uint16_t>& instance, double alpha) {
   Image<Rgb8> out = color;
   if (instance.empty() || !instance.sameSize(color.width, color.height)) return out;

@@ -153,6 +153,24 @@ double freeSpaceFraction(const std::vector<Eigen::Vector3f>& points_camera, cons
   return counted ? static_cast<double>(through) / static_cast<double>(counted) : 0.0;
 }
 
+/// Eq. (3.2) for `model`: the transition n -> n + 1 with its change-set pixels, points, normals
+/// and colours taken from the two views.
+void addChangeSets(ObjectModel& model, const Observation& P, const Observation& Q, int n, const Isometry3& T_motion, bool tracked,
+                   std::vector<std::uint32_t> minus, std::vector<std::uint32_t> plus) {
+  ModelTransition transition;
+  transition.from_state = n;
+  transition.T_motion = T_motion;
+  transition.tracked = tracked;
+  transition.minus = pick(P.cloud.points, minus);
+  transition.plus = pick(Q.cloud.points, plus);
+  const std::vector<Eigen::Vector3f> minus_normals = pick(P.normals, minus), plus_normals = pick(Q.normals, plus);
+  const std::vector<Rgb8> minus_colors = P.cloud.colors.empty() ? std::vector<Rgb8>{} : pick(P.cloud.colors, minus);
+  const std::vector<Rgb8> plus_colors = Q.cloud.colors.empty() ? std::vector<Rgb8>{} : pick(Q.cloud.colors, plus);
+  transition.minus_pixels = std::move(minus);
+  transition.plus_pixels = std::move(plus);
+  model.addTransition(std::move(transition), minus_normals, plus_normals, minus_colors, plus_colors);
+}
+
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -546,18 +564,8 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     above(other_minus, P);
     above(other_plus, Q);
   }
-  ModelTransition transition;
-  transition.from_state = n;
-  transition.T_motion = report.tracking.T_motion;
-  transition.tracked = report.tracking.status == TrackingStatus::kOk;
-  transition.minus = pick(P.cloud.points, minus);
-  transition.plus = pick(Q.cloud.points, plus);
-  const std::vector<Eigen::Vector3f> minus_normals = pick(P.normals, minus), plus_normals = pick(Q.normals, plus);
-  const std::vector<Rgb8> minus_colors = P.cloud.colors.empty() ? std::vector<Rgb8>{} : pick(P.cloud.colors, minus);
-  const std::vector<Rgb8> plus_colors = Q.cloud.colors.empty() ? std::vector<Rgb8>{} : pick(Q.cloud.colors, plus);
-  transition.minus_pixels = std::move(minus);
-  transition.plus_pixels = std::move(plus);
-  model.addTransition(std::move(transition), minus_normals, plus_normals, minus_colors, plus_colors);
+  addChangeSets(model, P, Q, n, report.tracking.T_motion, report.tracking.status == TrackingStatus::kOk, std::move(minus),
+                std::move(plus));
   model.movable = true;
   for (size_t m = 0; m < models_.size(); ++m)
     if (static_cast<int>(m) != moved) models_[m].addStillState();
@@ -565,18 +573,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   if (!other_minus.empty()) {  // the second object of a split (4b), a model of its own
     ObjectModel second("o" + std::to_string(next_id_++), 0, settings_.model);
     for (int st = 0; st < n; ++st) second.addStillState();  // it stood still until now
-    ModelTransition tr;
-    tr.from_state = n;
-    tr.T_motion = other_tracking.T_motion;
-    tr.tracked = true;
-    tr.minus = pick(P.cloud.points, other_minus);
-    tr.plus = pick(Q.cloud.points, other_plus);
-    const std::vector<Eigen::Vector3f> mn = pick(P.normals, other_minus), pn = pick(Q.normals, other_plus);
-    const std::vector<Rgb8> mc = P.cloud.colors.empty() ? std::vector<Rgb8>{} : pick(P.cloud.colors, other_minus);
-    const std::vector<Rgb8> pc = Q.cloud.colors.empty() ? std::vector<Rgb8>{} : pick(Q.cloud.colors, other_plus);
-    tr.minus_pixels = std::move(other_minus);
-    tr.plus_pixels = std::move(other_plus);
-    second.addTransition(std::move(tr), mn, pn, mc, pc);
+    addChangeSets(second, P, Q, n, other_tracking.T_motion, true, std::move(other_minus), std::move(other_plus));
     report.split_model = second.id();
     report.split_tracking = std::move(other_tracking);
     models_.push_back(std::move(second));

@@ -4,7 +4,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <functional>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,14 @@ bool isClosedManifold(const TriangleMesh& mesh);
 
 TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& T);
 void append(TriangleMesh& into, const TriangleMesh& mesh);
+
+/// Points on the surface of `mesh` placed by `T`, about `spacing` m apart: each triangle gets
+/// area / spacing^2 uniform samples (the fraction drawn with that probability), from `rng`.
+/// `keep(a, b, c, n)` (posed corners, unnormalised outward normal), when given, skips triangles
+/// it returns false for (faces away from a camera, faces on the table).
+std::vector<Eigen::Vector3d> sampleSurface(
+    const TriangleMesh& mesh, const Eigen::Isometry3d& T, double spacing, std::mt19937_64& rng,
+    const std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d&)>& keep = {});
 
 // Procedural shapes. Each is closed and outward-oriented; the frame is centred on the shape's
 // bounding box unless stated otherwise.

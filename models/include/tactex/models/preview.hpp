@@ -27,6 +27,9 @@ Image<Rgb8> depthPreview(const RgbdFrame& frame, double near = 0.0, double far =
 /// The colour image with each instance (mask value > 0) tinted in its own colour and outlined.
 Image<Rgb8> maskOverlay(const Image<Rgb8>& color, const Image<std::uint16_t>& instance, double alpha = 0.5);
 
+/// Blends `color` into `image` with weight `alpha` wherever `mask` is non-zero (same size).
+void tintMask(Image<Rgb8>& image, const Image<std::uint8_t>& mask, Rgb8 color, double alpha);
+
 /// Images of one height placed left to right, separated by `gap` pixels of `gap_color`.
 Image<Rgb8> sideBySide(const std::vector<Image<Rgb8>>& images, int gap = 4, Rgb8 gap_color = {255, 255, 255});
 
