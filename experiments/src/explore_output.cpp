@@ -340,10 +340,7 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
   // Overlays: the change sets of each push and the segmentation of each state (thesis Figs. 3.1, 3.4).
   if (info.pictures) {
     fs::create_directories(dir / "overlays");
-    const auto picture = [&](int s) {
-      const perception::Observation& o = tracker.observations()[static_cast<size_t>(s)];
-      return o.frame.color.empty() ? depthPreview(o.frame) : o.frame.color;
-    };
+    const auto picture = [&](int s) { return viewPicture(tracker.observations()[static_cast<size_t>(s)]); };
     for (const ExploreStep& st : result.steps) {
       if (!st.executed) continue;
       Image<Rgb8> before = picture(st.from_state), after = picture(st.from_state + 1);
@@ -366,15 +363,7 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
       writePngRgb(sideBySide({before, after}), (dir / "overlays" / previewFileName("changes", st.from_state)).string());
     }
     for (int s = 0; s < states; ++s) {
-      Image<std::uint16_t> labels(tracker.observations()[static_cast<size_t>(s)].width(),
-                                  tracker.observations()[static_cast<size_t>(s)].height(), 0);
-      for (size_t k = 0; k < tracker.models().size(); ++k) {
-        const perception::ObjectModel& m = tracker.models()[k];
-        if (m.size() == 0 || !m.knowsState(s)) continue;
-        const Image<std::uint8_t> mask = tracker.projectedMask(m, s).mask;
-        for (size_t i = 0; i < labels.size(); ++i)
-          if (mask.data[i]) labels.data[i] = static_cast<std::uint16_t>(k + 1);
-      }
+      const Image<std::uint16_t> labels = modelLabels(tracker, s);
       Image<Rgb8> seg = maskOverlay(picture(s), labels, 0.55);
       drawText(seg, "state " + std::to_string(s) + ": models projected", 8, 20);
       writePngRgb(seg, (dir / "overlays" / previewFileName("segmentation", s)).string());

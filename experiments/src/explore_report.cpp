@@ -82,8 +82,7 @@ const json& at(const json& j, const char* a, const char* b = nullptr) {
 /// The observation of `state` with `model`'s projected mask tinted, cropped around the mask (or
 /// the whole image), at most 220 px wide.
 cv::Mat maskThumbnail(const perception::SceneTracker& tracker, const perception::ObjectModel& model, int state) {
-  const perception::Observation& o = tracker.observations()[static_cast<size_t>(state)];
-  Image<Rgb8> picture = o.frame.color.empty() ? depthPreview(o.frame) : o.frame.color;
+  Image<Rgb8> picture = viewPicture(tracker.observations()[static_cast<size_t>(state)]);
   const Image<std::uint8_t> mask = tracker.projectedMask(model, state).mask;
   int u0 = picture.width, v0 = picture.height, u1 = -1, v1 = -1;
   for (int v = 0; v < mask.height; ++v)
@@ -158,6 +157,23 @@ cv::Mat modelViews(const perception::ObjectModel& model, const Isometry3& T_worl
 
 }  // namespace
 
+Image<Rgb8> viewPicture(const perception::Observation& view) {
+  return view.frame.color.empty() ? depthPreview(view.frame) : view.frame.color;
+}
+
+Image<std::uint16_t> modelLabels(const perception::SceneTracker& tracker, int state) {
+  const perception::Observation& view = tracker.observations().at(static_cast<size_t>(state));
+  Image<std::uint16_t> labels(view.width(), view.height(), 0);
+  for (size_t k = 0; k < tracker.models().size(); ++k) {
+    const perception::ObjectModel& m = tracker.models()[k];
+    if (m.size() == 0 || !m.knowsState(state)) continue;
+    const Image<std::uint8_t> mask = tracker.projectedMask(m, state).mask;
+    for (size_t i = 0; i < labels.size(); ++i)
+      if (mask.data[i]) labels.data[i] = static_cast<std::uint16_t>(k + 1);
+  }
+  return labels;
+}
+
 void writeExploreReport(const std::string& path, const ExploreResult& result, const json& summary) {
   if (!result.tracker) throw std::invalid_argument("writeExploreReport: the result holds no tracker");
   const perception::SceneTracker& tracker = *result.tracker;
@@ -176,18 +192,8 @@ void writeExploreReport(const std::string& path, const ExploreResult& result, co
     << "). Support plane error " << num(at(summary, "table_plane", "angle_error_deg"), 1.0, 2) << " deg, "
     << num(at(summary, "table_plane", "distance_error_m"), 1e3, 1) << " mm.</p>\n";
   {  // the scene: first and last state, models projected into the last
-    const auto picture = [&](int s) {
-      const perception::Observation& o = tracker.observations()[static_cast<size_t>(s)];
-      return o.frame.color.empty() ? depthPreview(o.frame) : o.frame.color;
-    };
-    Image<std::uint16_t> labels(tracker.observations().back().width(), tracker.observations().back().height(), 0);
-    for (size_t k = 0; k < tracker.models().size(); ++k) {
-      const perception::ObjectModel& m = tracker.models()[k];
-      if (m.size() == 0 || !m.knowsState(last)) continue;
-      const Image<std::uint8_t> mask = tracker.projectedMask(m, last).mask;
-      for (size_t i = 0; i < labels.size(); ++i)
-        if (mask.data[i]) labels.data[i] = static_cast<std::uint16_t>(k + 1);
-    }
+    const auto picture = [&](int s) { return viewPicture(tracker.observations()[static_cast<size_t>(s)]); };
+    const Image<std::uint16_t> labels = modelLabels(tracker, last);
     h << "<div class=\"strip\"><figure>" << img(toMat(picture(0)), "the first state", 480) << "<figcaption>state 0</figcaption></figure>"
       << "<figure>" << img(toMat(maskOverlay(picture(last), labels, 0.55)), "models projected into the last state", 480)
       << "<figcaption>state " << last << ": every model projected</figcaption></figure></div>\n";
