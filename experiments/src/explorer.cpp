@@ -444,7 +444,11 @@ class Explorer {
 
   /// Plan -> translate -> sense -> update -> rotate -> sense -> update, until a rule ends the object.
   void followModel(int object_index) {
-    int stuck = 0, counted_landings = 0;
+    const auto landingsOf = [&]() {
+      const auto it = landings_.find(result_.objects[static_cast<size_t>(object_index)].id);
+      return it == landings_.end() ? 0 : it->second;
+    };
+    int stuck = 0, counted_landings = landingsOf();  // an object's exploration may resume (its landings so far are old)
     std::optional<StopReason> stop;
     while (!(stop = stopRule(result_.objects[static_cast<size_t>(object_index)]))) {
       ExploredObject& me = result_.objects[static_cast<size_t>(object_index)];
@@ -460,8 +464,7 @@ class Explorer {
       }
       // A push whose fingers landed on the object taught where it stands (feelLanding): not stuck,
       // up to max_landings of them.
-      const auto landed = landings_.find(result_.objects[static_cast<size_t>(object_index)].id);
-      const int landings = landed == landings_.end() ? 0 : landed->second;
+      const int landings = landingsOf();
       if (progress == Progress::kMoved || (landings > counted_landings && landings <= settings_.explore.max_landings)) stuck = 0;
       else ++stuck;
       counted_landings = landings;

@@ -12,24 +12,6 @@
 namespace tactex {
 namespace {
 
-Intrinsics smallCamera() {
-  Intrinsics K;
-  K.width = 4;
-  K.height = 3;
-  K.fx = K.fy = 5.0;
-  K.cx = 1.5;
-  K.cy = 1.0;
-  return K;
-}
-
-RgbdFrame frameAt(float depth) {
-  RgbdFrame f;
-  f.depth = Image<float>(4, 3, depth);
-  f.status = Image<DepthStatus>(4, 3, DepthStatus::kValid);
-  f.color = Image<Rgb8>(4, 3, Rgb8{10, 20, 30});
-  return f;
-}
-
 PushAction push(double x) {
   PushAction a;
   a.type = PushAction::Type::kTranslate;
@@ -40,12 +22,12 @@ PushAction push(double x) {
 }
 
 TEST(QuantizeDepth, GivesWhatTheCaptureReadsBackAndIsIdempotent) {
-  RgbdFrame f = frameAt(0.8123456f);
+  RgbdFrame f = test::flatFrame(test::tinyIntrinsics(), 0.8123456f);
   f.depth(1, 1) = 70.0f;                          // beyond 16 bits of millimetres: no measurement
   f.status(2, 1) = DepthStatus::kShadow;          // not valid: no measurement
   const std::string folder = test::scratchFolder("quantize") + "/cap";
   {
-    CaptureWriter writer(folder, smallCamera(), std::nullopt);
+    CaptureWriter writer(folder, test::tinyIntrinsics(), std::nullopt);
     writer.addFrame(f, 0);
     writer.commit();
   }
@@ -67,9 +49,9 @@ TEST(QuantizeDepth, GivesWhatTheCaptureReadsBackAndIsIdempotent) {
 TEST(CaptureReplay, SensesTheRecordedStatesAndReturnsTheRecordedPushes) {
   const std::string folder = test::scratchFolder("replay") + "/cap";
   {
-    CaptureWriter writer(folder, smallCamera(), Isometry3::Identity());
+    CaptureWriter writer(folder, test::tinyIntrinsics(), Isometry3::Identity());
     for (int state = 0; state < 2; ++state)
-      for (int k = 0; k < 2; ++k) writer.addFrame(frameAt(0.8f + 0.1f * static_cast<float>(state)), state);
+      for (int k = 0; k < 2; ++k) writer.addFrame(test::flatFrame(test::tinyIntrinsics(), 0.8f + 0.1f * static_cast<float>(state)), state);
     PushAction done = push(0.1);
     done.executed = true;
     done.status = PushStatus::kBlocked;

@@ -480,12 +480,7 @@ TEST(ActionsFile, CaptureActionMappingRoundTrips) {
 
 TEST(ActionsFile, CaptureWriteReadRoundTripGivesTheSameActions) {
   const std::string folder = test::scratchFolder("actions_capture") + "/cap";
-  Intrinsics K;
-  K.width = 4;
-  K.height = 3;
-  K.fx = K.fy = 5.0;
-  K.cx = 1.5;
-  K.cy = 1.0;
+  const Intrinsics K = test::tinyIntrinsics();
   const std::vector<PushAction> actions = sampleActions();
   {
     CaptureWriter writer(folder, K, std::nullopt);
