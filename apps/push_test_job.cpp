@@ -41,8 +41,6 @@ double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double yawOf(const Isometry3& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
-
 /// The oracle model: points on the object's true surface (posed) whose faces look at the camera,
 /// projected on the table (world xy: the plane frame of a table at z = 0).
 std::vector<Vec2> oraclePoints(const SceneObject& object, const Isometry3& T_world_object, const Vec3& camera,

@@ -34,8 +34,6 @@ constexpr double kChamferCap = 0.05;             // m: model points farther from
 
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-double yawOf(const Isometry3& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
-
 json motionJson(const PlanarMotion& m) { return {{"dx_m", m.dx}, {"dy_m", m.dy}, {"dtheta_deg", m.dtheta * kDeg}}; }
 
 json scoresJson(const perception::MaskScores& s) {

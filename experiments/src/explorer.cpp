@@ -65,7 +65,7 @@ PushAction toWorld(PushAction a, const Isometry3& T_world_plane) {
 PlanarMotion planarMotion(const Isometry3& T_motion_camera, const Isometry3& T_world_camera, const Vec3& c) {
   const Isometry3 T = T_world_camera * T_motion_camera * T_world_camera.inverse();
   const Vec3 moved = T * c - c;
-  return {moved.x(), moved.y(), std::atan2(T.linear()(1, 0), T.linear()(0, 0))};
+  return {moved.x(), moved.y(), yawOf(T)};
 }
 
 std::vector<Eigen::Vector3f> posed(const perception::ObjectModel& m, int state) {
@@ -451,8 +451,7 @@ class Explorer {
     int stuck = 0, counted_landings = landingsOf();  // an object's exploration may resume (its landings so far are old)
     std::optional<StopReason> stop;
     while (!(stop = stopRule(result_.objects[static_cast<size_t>(object_index)]))) {
-      ExploredObject& me = result_.objects[static_cast<size_t>(object_index)];
-      const Progress progress = planAndPush(me, object_index);
+      const Progress progress = planAndPush(object_index);
       if (failed_) {
         stop = StopReason::kManipulatorFailed;
         failed_ = false;
@@ -491,7 +490,8 @@ class Explorer {
   enum class Progress { kMoved, kNotMoved, kNoPlan };
 
   /// One plan and its two pushes: kMoved when at least one of them moved the object and was tracked.
-  Progress planAndPush(ExploredObject& object, int object_index) {
+  Progress planAndPush(int object_index) {
+    ExploredObject& object = result_.objects[static_cast<size_t>(object_index)];  // objects do not grow meanwhile
     const auto t = Clock::now();
     double top = 0.0;
     const planning::PlanningProblem problem = problemNow(object.id, top);
@@ -524,8 +524,6 @@ class Explorer {
       if (plan.status == planning::PlanStatus::kStartInvalid)  // why, for the trace
         translate.status = "not pushed: the start is inadmissible (FCL clearance " + std::to_string(start_clearance * 1e3) +
                            " mm, in reach " + (collision.inReach(start) ? "yes" : "no") + ")";
-      translate.plan_seconds = since(t);
-      result_.seconds.planning += since(t);
       if (plan.status == planning::PlanStatus::kOk) {
         const Vec2 translation(plan.goal.x - plan.start.x, plan.goal.y - plan.start.y);
         geometry_.height = pushHeight(top, extentAlong(problem.object.hull, translation));
@@ -542,10 +540,8 @@ class Explorer {
         }
       }
     }
-    if (translate.plan_seconds == 0.0) {
-      translate.plan_seconds = since(t);
-      result_.seconds.planning += translate.plan_seconds;
-    }
+    translate.plan_seconds = since(t);  // the plan and its push geometry
+    result_.seconds.planning += translate.plan_seconds;
     bool progress = false;
     const bool translated = translate.status.empty() && plan.status == planning::PlanStatus::kOk &&
                             pushAndSense(translate, std::nullopt);
@@ -555,12 +551,11 @@ class Explorer {
     record(std::move(translate));
     if (plan.status != planning::PlanStatus::kOk) return Progress::kNoPlan;
     if (failed_) return Progress::kNotMoved;
-    ExploredObject& me = result_.objects[static_cast<size_t>(object_index)];
-    if (stopRule(me)) return progress ? Progress::kMoved : Progress::kNotMoved;
+    if (stopRule(object)) return progress ? Progress::kMoved : Progress::kNotMoved;
 
     // The rotation, planned on the footprint where the object now stands.
     const auto t2 = Clock::now();
-    const planning::PlanningProblem here = problemNow(me.id, top);
+    const planning::PlanningProblem here = problemNow(object.id, top);
     ExploreStep rotate;
     rotate.object = object_index;
     rotate.kind = "rotate";
@@ -601,7 +596,7 @@ class Explorer {
     rotate.plan_seconds = since(t2);
     result_.seconds.planning += rotate.plan_seconds;
     if (rotate.status.empty() && pushAndSense(rotate, std::nullopt))
-      progress = account(result_.objects[static_cast<size_t>(object_index)], rotate) || progress;
+      progress = account(object, rotate) || progress;
     record(std::move(rotate));
     return progress ? Progress::kMoved : Progress::kNotMoved;
   }

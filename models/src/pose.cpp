@@ -28,6 +28,8 @@ Isometry3 fromPoseVector(const PoseVector& v) {
   return T;
 }
 
+double yawOf(const Isometry3& T) { return std::atan2(T.linear()(1, 0), T.linear()(0, 0)); }
+
 Isometry3 fromPose2(const Pose2& p, double z) {
   Isometry3 T = Isometry3::Identity();
   T.linear() = Eigen::AngleAxisd(p.yaw, Vec3::UnitZ()).toRotationMatrix();

@@ -18,7 +18,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-double yawOf(const Isometry3& T) { return std::atan2(T(1, 0), T(0, 0)); }
 
 /// Angle of the object's vertical axis from the world's.
 double tiltOf(const Isometry3& T) { return std::acos(std::clamp(T.linear().col(2).z(), -1.0, 1.0)); }

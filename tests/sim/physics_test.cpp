@@ -15,7 +15,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-double yawOf(const Isometry3& T) { return std::atan2(T(1, 0), T(0, 0)); }
 
 /// A box 10 x 10 x 8 cm (0.3 kg) at the table centre.
 Scene boxScene(double mass = 0.3) {

@@ -29,6 +29,9 @@ Isometry3 fromPoseVector(const PoseVector& v);
 /// Isometry that rotates by yaw about z and translates by (x, y, z).
 Isometry3 fromPose2(const Pose2& p, double z);
 
+/// Heading about z (rad): the angle of the rotated x axis in the xy plane.
+double yawOf(const Isometry3& T);
+
 /// 4x4 row-major numbers, as stored in capture files.
 std::array<double, 16> toRowMajor(const Isometry3& T);
 /// Throws std::invalid_argument when the top-left block is not a rotation or the last row is not 0 0 0 1.
