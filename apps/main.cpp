@@ -5,6 +5,7 @@
 #include "import_job.hpp"
 #include "inspect_job.hpp"
 #include "plan_job.hpp"
+#include "refine_scans_job.hpp"
 #include "push_test_job.hpp"
 #include "perception_eval.hpp"
 #include "track_job.hpp"
@@ -203,6 +204,20 @@ int main(int argc, char** argv) {
   explore_cmd->add_option("--data-dir", explore.data_dir, "Data folder with objects/ycb (default: $TACTEX_DATA_DIR)");
   explore_cmd->add_flag("--print-config", print_config, "Print the effective configuration as JSON and exit");
 
+  tactex::RefineScansOptions refine_scans;
+  auto* refine_scans_cmd = app.add_subcommand(
+      "refine-scans", "Register a folder of range scans with no initial guess: FPFH + RANSAC, pairwise ICP, joint Ceres refinement (summary.json, merged.ply)");
+  refine_scans_cmd->add_option("folder", refine_scans.folder, "Folder of scans (.ply) with an optional bun.conf (its poses only score)")->required();
+  refine_scans_cmd->add_option("--out", refine_scans.out, "Output folder (replaced when complete)")->required();
+  refine_scans_cmd->add_option("--seed", refine_scans.registration.seed, "Seed of the RANSAC's random choices")->capture_default_str();
+  refine_scans_cmd->add_option("--voxel", refine_scans.registration.voxel, "Downsampling voxel (m)")->capture_default_str();
+  refine_scans_cmd->add_option("--min-overlap", refine_scans.registration.min_overlap, "Fitness a pair needs to be an edge")->capture_default_str();
+  refine_scans_cmd->add_option("--ransac-iterations", refine_scans.registration.ransac_iterations, "Coarse RANSAC iterations per pair")->capture_default_str();
+  refine_scans_cmd->add_option("--feature-voxel", refine_scans.registration.feature_voxel, "Keypoint spacing of the coarse registration (m)")->capture_default_str();
+  refine_scans_cmd->add_option("--refine-distance", refine_scans.registration.refinement.max_correspondence_distance, "Joint refinement's correspondence gate (m)")->capture_default_str();
+  refine_scans_cmd->add_option("--refine-loss-scale", refine_scans.registration.refinement.loss_scale, "Joint refinement's robust loss scale (m)")->capture_default_str();
+  refine_scans_cmd->add_option("--refine-points", refine_scans.registration.refinement.max_points_per_view, "Joint refinement's source points per scan")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -308,6 +323,24 @@ int main(int argc, char** argv) {
                 << (s.simulation_failures ? "; the simulation failed (MuJoCo diverged or flung the object) on " + std::to_string(s.simulation_failures) + " push(es)" : "")
                 << "\n  planning " << s.seconds_planning << " s, physics " << s.seconds_physics << " s; wrote "
                 << push_test.out << "/push_test.json\n";
+    } else if (*refine_scans_cmd) {
+      const tactex::RefineScansSummary s = tactex::refineScans(refine_scans);
+      const tactex::perception::ScanRegistrationResult& r = s.result;
+      size_t accepted = 0;
+      for (const tactex::perception::ScanEdge& e : r.edges) accepted += e.accepted;
+      std::cout << "refine-scans: " << tactex::perception::toString(r.status) << ", " << accepted << " of " << r.edges.size()
+                << " pairs overlap; refinement " << tactex::solvers::toString(r.refinement.status) << " ("
+                << r.refinement.outer_iterations << " outer iterations)\n";
+      for (const tactex::ScanScore& sc : s.scans) {
+        std::cout << "  " << sc.file << ": " << (sc.registered ? "registered" : "UNREGISTERED");
+        if (sc.scored)
+          std::cout << "; sequential " << sc.sequential_rot_deg << " deg / " << sc.sequential_trans_m * 1e3 << " mm, refined "
+                    << sc.refined_rot_deg << " deg / " << sc.refined_trans_m * 1e3 << " mm";
+        std::cout << "\n";
+      }
+      std::cout << "  features " << r.seconds_features << " s, coarse " << r.seconds_coarse << " s, ICP " << r.seconds_icp
+                << " s, refinement " << r.seconds_refinement << " s, total " << s.seconds_total << " s; wrote " << refine_scans.out
+                << "/ (summary.json, merged.ply)\n";
     } else if (*inspect_cmd) {
       const tactex::InspectSummary s = tactex::inspectCapture(inspect);
       std::cout << "plane: " << s.plane_status << ", " << s.candidates << " candidate(s), initial push: " << s.push_status;

@@ -5,13 +5,12 @@
 
 #include <tactex/models/pose.hpp>
 #include <tactex/models/ply_io.hpp>
+#include <tactex/models/scan_conf.hpp>
 #include <tactex/solvers/normals.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,27 +20,10 @@ namespace tactex::test {
 /// The vertices of a Stanford scan PLY (InputError naming the file when it cannot be read).
 inline std::vector<Eigen::Vector3f> readStanfordScan(const std::string& path) { return readPointsPly(path).points; }
 
-/// T_000_scan (maps scan points into bun000's frame) for `scan` (e.g. "bun045.ply") from bun.conf
-/// lines `bmesh FILE tx ty tz qx qy qz qw`. Convention (data README, real/bunny): with R(q) the
-/// rotation of the unit quaternion (w = qw), p_000 = R(q)^T p + t.
+/// T_000_scan (maps scan points into bun000's frame) for `scan` (e.g. "bun045.ply") from bun.conf.
 inline Isometry3 stanfordPose(const std::string& conf_path, const std::string& scan) {
-  std::ifstream in(conf_path);
-  if (!in) throw std::runtime_error(conf_path + ": cannot open");
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string kind, file;
-    words >> kind >> file;
-    if (kind != "bmesh" || file != scan) continue;
-    double t[3], q[4];
-    if (!(words >> t[0] >> t[1] >> t[2] >> q[0] >> q[1] >> q[2] >> q[3]))
-      throw std::runtime_error(conf_path + ": bad bmesh line for " + scan);
-    const Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);  // Eigen's constructor takes (w, x, y, z)
-    Isometry3 T = Isometry3::Identity();
-    T.linear() = rotation.normalized().toRotationMatrix().transpose();
-    T.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
-    return T;
-  }
+  for (const ConfScan& s : readScanConf(conf_path))
+    if (s.file == scan) return s.T_conf_scan;
   throw std::runtime_error(conf_path + ": no bmesh line for " + scan);
 }
 
