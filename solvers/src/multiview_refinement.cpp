@@ -245,7 +245,7 @@ MultiViewResult refineMultiView(const std::vector<RefinementView>& views, const 
   const Refiner refiner(views, settings);
   const std::unique_ptr<ceres::LossFunction> loss = makeLoss(settings);
   std::vector<Isometry3>& T = result.T_world_view;
-  std::vector<PairMatches> initial_matches;
+  std::vector<PairMatches> initial_matches, last_matches;
   bool converged = false;
   for (int outer = 0; outer < settings.outer_iterations && !converged; ++outer) {
     // 1. Correspondences at the current poses, both directions of every candidate pair.
@@ -337,18 +337,19 @@ MultiViewResult refineMultiView(const std::vector<RefinementView>& views, const 
       T[static_cast<size_t>(k)].linear() = Eigen::Quaterniond(updated.linear()).normalized().toRotationMatrix();
     }
     converged = max_translation <= settings.translation_tolerance && max_rotation <= settings.rotation_tolerance;
-    // 5. The pairs' residuals at the new poses (with this iteration's correspondences).
-    result.pairs.clear();
-    for (const PairMatches& m : overlapping) {
-      PairReport r;
-      r.i = m.i, r.j = m.j;
-      r.correspondences = m.size();
-      r.rmse_final = refiner.rmse(m, T);
-      r.rmse_initial = r.rmse_final;
-      for (const PairMatches& m0 : initial_matches)
-        if (m0.i == m.i && m0.j == m.j) r.rmse_initial = refiner.rmse(m0, T_world_view_initial);
-      result.pairs.push_back(r);
-    }
+    last_matches = std::move(overlapping);
+  }
+  // The pairs' residuals at the final poses (with the last iteration's correspondences) and at the
+  // initial ones (with the first iteration's).
+  for (const PairMatches& m : last_matches) {
+    PairReport r;
+    r.i = m.i, r.j = m.j;
+    r.correspondences = m.size();
+    r.rmse_final = refiner.rmse(m, T);
+    r.rmse_initial = r.rmse_final;
+    for (const PairMatches& m0 : initial_matches)
+      if (m0.i == m.i && m0.j == m.j) r.rmse_initial = refiner.rmse(m0, T_world_view_initial);
+    result.pairs.push_back(r);
   }
   const bool all = std::all_of(result.connected.begin(), result.connected.end(), [](bool c) { return c; });
   result.status = !all ? RefinementStatus::kDisconnected : converged ? RefinementStatus::kOk : RefinementStatus::kNotConverged;
