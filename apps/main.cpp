@@ -212,6 +212,9 @@ int main(int argc, char** argv) {
   refine_scans_cmd->add_option("--seed", refine_scans.registration.seed, "Seed of the RANSAC's random choices")->capture_default_str();
   refine_scans_cmd->add_option("--voxel", refine_scans.registration.voxel, "Downsampling voxel (m)")->capture_default_str();
   refine_scans_cmd->add_option("--min-overlap", refine_scans.registration.min_overlap, "Fitness a pair needs to be an edge")->capture_default_str();
+  std::vector<double> refine_scans_sensor;
+  refine_scans_cmd->add_option("--sensor", refine_scans_sensor, "Sensor position in every scan's frame (m, x y z; normals turn towards it; default 0 0 1)")
+      ->expected(3);
   refine_scans_cmd->add_option("--ransac-iterations", refine_scans.registration.ransac_iterations, "Coarse RANSAC iterations per pair")->capture_default_str();
   refine_scans_cmd->add_option("--feature-voxel", refine_scans.registration.feature_voxel, "Keypoint spacing of the coarse registration (m)")->capture_default_str();
   refine_scans_cmd->add_option("--refine-distance", refine_scans.registration.refinement.max_correspondence_distance, "Joint refinement's correspondence gate (m)")->capture_default_str();
@@ -324,6 +327,8 @@ int main(int argc, char** argv) {
                 << "\n  planning " << s.seconds_planning << " s, physics " << s.seconds_physics << " s; wrote "
                 << push_test.out << "/push_test.json\n";
     } else if (*refine_scans_cmd) {
+      if (refine_scans_sensor.size() == 3)
+        refine_scans.registration.sensor = Eigen::Vector3d(refine_scans_sensor[0], refine_scans_sensor[1], refine_scans_sensor[2]);
       const tactex::RefineScansSummary s = tactex::refineScans(refine_scans);
       const tactex::perception::ScanRegistrationResult& r = s.result;
       size_t accepted = 0;
