@@ -136,13 +136,8 @@ bool coarse(const Prepared& i, const Prepared& j, const ScanRegistrationSettings
 
 /// ICP of scan j onto scan i from edge.T_i_j; fills fitness, rmse and whether it is an edge.
 void refinePair(const Prepared& i, const Prepared& j, const ScanRegistrationSettings& s, ScanEdge& edge) {
-  solvers::IcpSettings icp;
-  icp.metric = solvers::IcpMetric::kPointToPlane;
-  icp.loss = solvers::RobustLoss::kTukey;
+  solvers::IcpSettings icp;  // point-to-plane, Tukey, 1e-6 tolerances (the defaults)
   icp.max_iterations = 50;
-  icp.relative_cost_tolerance = 0.0;
-  icp.translation_tolerance = 1e-6;
-  icp.rotation_tolerance = 1e-6;
   icp.min_correspondences = 50;
   const solvers::IcpResult r = solvers::alignIcpMultiScale(j.points, *i.target, edge.T_i_j, s.icp_distances, icp);
   if (r.status == solvers::IcpStatus::kDiverged || r.status == solvers::IcpStatus::kTooFewPoints) return;
