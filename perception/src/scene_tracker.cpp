@@ -155,12 +155,13 @@ double freeSpaceFraction(const std::vector<Eigen::Vector3f>& points_camera, cons
 
 /// Eq. (3.2) for `model`: the transition n -> n + 1 with its change-set pixels, points, normals
 /// and colours taken from the two views.
-void addChangeSets(ObjectModel& model, const Observation& P, const Observation& Q, int n, const Isometry3& T_motion, bool tracked,
+void addChangeSets(ObjectModel& model, const Observation& P, const Observation& Q, int n, const TrackingResult& tracking, bool tracked,
                    std::vector<std::uint32_t> minus, std::vector<std::uint32_t> plus) {
   ModelTransition transition;
   transition.from_state = n;
-  transition.T_motion = T_motion;
+  transition.T_motion = tracking.T_motion;
   transition.tracked = tracked;
+  transition.information = tracking.forward.information;
   transition.minus = pick(P.cloud.points, minus);
   transition.plus = pick(Q.cloud.points, plus);
   const std::vector<Eigen::Vector3f> minus_normals = pick(P.normals, minus), plus_normals = pick(Q.normals, plus);
@@ -207,6 +208,30 @@ ProjectedMask SceneTracker::projectedMask(const ObjectModel& model, int state) c
   ProjectionSettings projection = settings_.projection;  // splats no smaller than the model's spacing
   projection.splat_size = std::max(projection.splat_size, settings_.model.voxel);
   return projectPoints(model.pointsAt(state), model.T_camera_obj(state), camera_.K, projection, &view.frame.depth);
+}
+
+Image<std::uint8_t> SceneTracker::surfaceMask(const ObjectModel& model, int state, double depth_tolerance) const {
+  const ProjectedMask projected = projectedMask(model, state);
+  const Observation& view = observations_.at(static_cast<size_t>(state));
+  const std::vector<std::uint8_t>& fore = foreground_.at(static_cast<size_t>(state));
+  const int W = view.width(), H = view.height(), r = 2;  // px: splats leave holes between model points
+  Image<std::uint8_t> mask(W, H, 0);
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
+      if (!fore[i] || !view.reliable(i)) continue;
+      const float z = view.frame.depth.data[i];
+      bool near = false;  // some model depth within r px agrees with the view's
+      for (int dv = -r; dv <= r && !near; ++dv)
+        for (int du = -r; du <= r && !near; ++du) {
+          const int uu = u + du, vv = v + dv;
+          if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
+          const size_t j = static_cast<size_t>(vv) * static_cast<size_t>(W) + static_cast<size_t>(uu);
+          near = projected.mask.data[j] && std::abs(z - projected.depth.data[j]) <= depth_tolerance;
+        }
+      mask.data[i] = near;
+    }
+  return mask;
 }
 
 Image<std::uint8_t> SceneTracker::partialMask(const ObjectModel& model, int state) const {
@@ -460,6 +485,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
         report.tracking.status = TrackingStatus::kOk;
         report.tracking.fitness = r.fitness;
         report.tracking.inlier_rmse = r.inlier_rmse;
+        report.tracking.forward.information = r.information;  // of the whole model's registration
         report.free_space = fs;
         report.tilt_deg = tilt;
         report.relocalized = true;
@@ -564,7 +590,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     above(other_minus, P);
     above(other_plus, Q);
   }
-  addChangeSets(model, P, Q, n, report.tracking.T_motion, report.tracking.status == TrackingStatus::kOk, std::move(minus),
+  addChangeSets(model, P, Q, n, report.tracking, report.tracking.status == TrackingStatus::kOk, std::move(minus),
                 std::move(plus));
   model.movable = true;
   for (size_t m = 0; m < models_.size(); ++m)
@@ -573,7 +599,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   if (!other_minus.empty()) {  // the second object of a split (4b), a model of its own
     ObjectModel second("o" + std::to_string(next_id_++), 0, settings_.model);
     for (int st = 0; st < n; ++st) second.addStillState();  // it stood still until now
-    addChangeSets(second, P, Q, n, other_tracking.T_motion, true, std::move(other_minus), std::move(other_plus));
+    addChangeSets(second, P, Q, n, other_tracking, true, std::move(other_minus), std::move(other_plus));
     report.split_model = second.id();
     report.split_tracking = std::move(other_tracking);
     models_.push_back(std::move(second));
@@ -637,6 +663,20 @@ void SceneTracker::markNotMovable(const Eigen::Vector3d& pushed, int state, Step
   if (best_model < 0) return;
   models_[static_cast<size_t>(best_model)].movable = false;
   report.model = models_[static_cast<size_t>(best_model)].id();
+}
+
+ModelRefinementResult SceneTracker::refineModel(const std::string& id, const ModelRefinementSettings& settings) {
+  for (ObjectModel& model : models_) {
+    if (model.id() != id) continue;
+    std::vector<Image<std::uint8_t>> masks;
+    if (settings.whole_views && model.size() > 0)
+      for (int s = 0; s <= model.lastState(); ++s) masks.push_back(surfaceMask(model, s, settings.mask_depth_tolerance));
+    ModelRefinementResult result = refineModelPoses(model, observations_, settings, masks.empty() ? nullptr : &masks);
+    if (result.status == ModelRefinementStatus::kOk || result.status == ModelRefinementStatus::kDisconnected)
+      model = rebuildModel(model, result.T_camera_obj_refined, observations_);
+    return result;
+  }
+  throw std::out_of_range("SceneTracker::refineModel: no model " + id);
 }
 
 }  // namespace tactex::perception

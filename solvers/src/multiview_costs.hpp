@@ -11,8 +11,10 @@
 
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/rotation.h>
+#include <ceres/sized_cost_function.h>
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace tactex::solvers::detail {
 
@@ -46,6 +48,59 @@ struct PointToPlaneCost {
  private:
   Vec3 P_, Q_, N_;
   double inverse_sigma_;
+};
+
+/// d(R(omega) x) / d omega = -[R(omega) x]_x J_l(omega), with the left Jacobian of SO(3)
+///   J_l(omega) = I + (1 - cos t) / t^2 [omega]_x + (t - sin t) / t^3 [omega]_x^2,  t = |omega|
+/// (series below 1e-4 rad: I + [omega]_x / 2 + [omega]_x^2 / 6).
+inline Mat3 leftJacobianSO3(const Vec3& omega) {
+  const double t2 = omega.squaredNorm(), t = std::sqrt(t2);
+  Mat3 W;
+  W << 0.0, -omega.z(), omega.y(), omega.z(), 0.0, -omega.x(), -omega.y(), omega.x(), 0.0;
+  if (t < 1e-4) return Mat3::Identity() + 0.5 * W + (1.0 / 6.0) * W * W;
+  return Mat3::Identity() + (1.0 - std::cos(t)) / t2 * W + (t - std::sin(t)) / (t2 * t) * W * W;
+}
+
+/// PointToPlaneCost with its Jacobian written out (the refinement's hot loop: automatic
+/// differentiation's 12-dimensional jets cost ten times as much). With p' = R(omega_i) P,
+/// q' = R(omega_j) Q, n' = R(omega_j) N, d = p' + v_i - q' - v_j and r = s n'^T d:
+///   dr/dv_i = s n',   dr/dv_j = -s n',
+///   dr/domega_i = -s n'^T [p']_x J_l(omega_i) = s (p' x n')^T J_l(omega_i),
+///   dr/domega_j = s (n' x d + n' x q')^T J_l(omega_j) = s (n' x (p' + v_i - v_j))^T J_l(omega_j)
+/// (using a^T [b]_x = (a x b)^T; n' and q' both turn with omega_j).
+class PointToPlaneAnalyticCost final : public ceres::SizedCostFunction<1, 6, 6> {
+ public:
+  PointToPlaneAnalyticCost(const Vec3& P, const Vec3& Q, const Vec3& N, double inverse_sigma)
+      : P_(P), Q_(Q), N_(N), s_(inverse_sigma) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* xi_i = parameters[0];
+    const double* xi_j = parameters[1];
+    Vec3 p, q, n;
+    ceres::AngleAxisRotatePoint(xi_i, P_.data(), p.data());
+    ceres::AngleAxisRotatePoint(xi_j, Q_.data(), q.data());
+    ceres::AngleAxisRotatePoint(xi_j, N_.data(), n.data());
+    const Vec3 v_i(xi_i[3], xi_i[4], xi_i[5]), v_j(xi_j[3], xi_j[4], xi_j[5]);
+    residuals[0] = s_ * n.dot(p + v_i - q - v_j);
+    if (!jacobians) return true;
+    if (jacobians[0]) {
+      const Vec3 w = s_ * (leftJacobianSO3(Vec3(xi_i[0], xi_i[1], xi_i[2])).transpose() * p.cross(n));
+      for (int a = 0; a < 3; ++a) jacobians[0][a] = w[a], jacobians[0][3 + a] = s_ * n[a];
+    }
+    if (jacobians[1]) {
+      const Vec3 w = s_ * (leftJacobianSO3(Vec3(xi_j[0], xi_j[1], xi_j[2])).transpose() * n.cross(p + v_i - v_j));
+      for (int a = 0; a < 3; ++a) jacobians[1][a] = w[a], jacobians[1][3 + a] = -s_ * n[a];
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Vec3& P, const Vec3& Q, const Vec3& N, double inverse_sigma) {
+    return new PointToPlaneAnalyticCost(P, Q, N, inverse_sigma);
+  }
+
+ private:
+  Vec3 P_, Q_, N_;
+  double s_;
 };
 
 /// A measured relative pose T_a_b^m = exp(xi) T_a_b with information Lambda of xi (rotation first):

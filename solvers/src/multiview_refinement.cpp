@@ -283,7 +283,7 @@ MultiViewResult refineMultiView(const std::vector<RefinementView>& views, const 
           const Vec3 P = T_a * refiner.view(a).points[x.source].cast<double>();
           const Vec3 Q = T_b * refiner.view(b).points[x.target].cast<double>();
           const Vec3 N = T_b.linear() * refiner.view(b).normals[x.target].cast<double>();
-          problem.AddResidualBlock(detail::PointToPlaneCost::Create(P, Q, N, inverse_sigma), loss.get(),
+          problem.AddResidualBlock(detail::PointToPlaneAnalyticCost::Create(P, Q, N, inverse_sigma), loss.get(),
                                    xi[static_cast<size_t>(a)].data(), xi[static_cast<size_t>(b)].data());
           ++residuals;
         }
@@ -303,7 +303,9 @@ MultiViewResult refineMultiView(const std::vector<RefinementView>& views, const 
       problem.SetParameterBlockConstant(xi[static_cast<size_t>(settings.fixed_view)].data());
 
     ceres::Solver::Options options;
-    options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 6 N unknowns: a small dense system
+    // 6 N unknowns but 1e4-1e5 residuals: a dense Jacobian would cost rows x (6 N)^2 per iteration, the
+    // sparse normal equations only the non-zeros (12 per residual).
+    options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
     options.max_num_iterations = settings.solver_iterations;
     options.num_threads = 1;
     options.logging_type = ceres::SILENT;

@@ -9,6 +9,7 @@
 #include <tactex/models/pose.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <unordered_map>
@@ -30,6 +31,9 @@ struct ModelTransition {
   std::vector<Eigen::Vector3f> plus;        // C+ points, camera frame of the new view
   Isometry3 T_motion = Isometry3::Identity();  // camera frame: old object points -> new
   bool tracked = false;                     // T_motion came from a tracking result with status ok
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // of T_motion: the tracking
+                                            // ICP's J^T W J (rotation first, left twist in the new view's
+                                            // frame, m^2 per m^2 of residual); zero when unknown
 };
 
 class ObjectModel {
@@ -37,6 +41,7 @@ class ObjectModel {
   explicit ObjectModel(std::string id, int first_state, const ObjectModelSettings& settings = {});
 
   const std::string& id() const { return id_; }
+  const ObjectModelSettings& settings() const { return settings_; }
   int firstState() const { return first_state_; }
   int lastState() const { return first_state_ + static_cast<int>(T_camera_obj_.size()) - 1; }
   bool knowsState(int state) const { return state >= first_state_ && state <= lastState(); }

@@ -5,6 +5,7 @@
 
 #include <tactex/perception/candidates.hpp>
 #include <tactex/perception/change_sets.hpp>
+#include <tactex/perception/model_refinement.hpp>
 #include <tactex/perception/object_model.hpp>
 #include <tactex/perception/projection.hpp>
 #include <tactex/perception/support_plane.hpp>
@@ -95,6 +96,12 @@ class SceneTracker {
   /// known: if nothing moved, the object there is marked not movable.
   StepReport step(Observation next, const std::optional<Eigen::Vector3d>& pushed_camera = std::nullopt);
 
+  /// Multi-view refinement of model `id` (perception/model_refinement.hpp), its views the
+  /// surfaceMask of each state (settings.whole_views) or its change sets; when it refined anything (status ok or disconnected) the model is rebuilt from the refined
+  /// poses in place, so that masks, later tracking and outputs use them. Throws std::out_of_range
+  /// for an unknown id, std::invalid_argument on misuse (see refineModelPoses).
+  ModelRefinementResult refineModel(const std::string& id, const ModelRefinementSettings& settings = {});
+
   const std::vector<ObjectModel>& models() const { return models_; }
   const std::vector<Observation>& observations() const { return observations_; }
   const PlaneFitResult& plane() const { return plane_; }
@@ -102,6 +109,10 @@ class SceneTracker {
 
   /// The model's mask in `state` by projection (thesis Sec. 3.4), occlusion-tested against that view.
   ProjectedMask projectedMask(const ObjectModel& model, int state) const;
+  /// The pixels of the view of `state` that see the object's surface where the pose chain puts it:
+  /// foreground, reliable, and within `depth_tolerance` (m) of the projected model's depth at some
+  /// pixel within 2 px (the splats' holes closed).
+  Image<std::uint8_t> surfaceMask(const ObjectModel& model, int state, double depth_tolerance) const;
   /// The change sets alone: C+ of (state - 1 -> state) and C- of (state -> state + 1), as stored.
   Image<std::uint8_t> partialMask(const ObjectModel& model, int state) const;
   /// Per pixel of the view of `state`: 1 where the point is not the support (plane + margin) and reliable.
