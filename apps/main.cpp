@@ -5,6 +5,7 @@
 #include "import_job.hpp"
 #include "inspect_job.hpp"
 #include "plan_job.hpp"
+#include "refine_job.hpp"
 #include "refine_scans_job.hpp"
 #include "push_test_job.hpp"
 #include "perception_eval.hpp"
@@ -37,6 +38,40 @@ void printSummary(const std::string& out, const tactex::CaptureSummary& s) {
     std::cout << "  physics: " << s.seconds_simulated << " s simulated in " << s.seconds_physics << " s ("
               << s.seconds_simulated / std::max(s.seconds_physics, 1e-9) << "x real time)\n";
   std::cout << "  pictures: " << (std::filesystem::path(out) / "preview").string() << "/\n";
+}
+
+/// What `explore` and `refine` print: the run, each object's scores, push and tracking errors.
+void printExploreSummary(const std::string& what, const tactex::ExploreSummary& s) {
+  const tactex::experiments::ExploreResult& r = s.result;
+  std::cout << what << ": " << tactex::experiments::toString(r.status) << ", " << r.objects.size() << " object(s), "
+            << r.steps.size() << " step(s), " << r.tracker->observations().size() << " state(s) in " << r.wall_seconds
+            << " s (sensing " << r.seconds.sensing << ", perception " << r.seconds.perception << ", planning "
+            << r.seconds.planning << ", physics " << r.seconds.physics << ", refinement " << r.seconds.refinement << ")\n";
+  for (const tactex::experiments::ObjectScore& o : s.scores.objects) {
+    std::cout << "  " << (o.id.empty() ? "-" : o.id) << (o.true_id.empty() ? "" : " = " + o.true_id) << ": "
+              << (o.movable ? "movable" : "not movable") << ", " << o.pushes << " push(es), stop " << o.stop_reason;
+    if (std::isfinite(o.recall))
+      std::cout << "; recall " << o.recall << ", false positives " << o.false_positive_rate << ", IoU " << o.iou;
+    if (std::isfinite(o.recall_grabcut))
+      std::cout << " (GrabCut: " << o.recall_grabcut << ", " << o.false_positive_rate_grabcut << ")";
+    if (std::isfinite(o.chamfer_mean_m))
+      std::cout << "; Chamfer " << o.chamfer_mean_m * 1e3 << " mm (p95 " << o.chamfer_p95_m * 1e3 << "), completeness " << o.completeness;
+    if (std::isfinite(o.sequential_rot_deg))
+      std::cout << "; pose error (median) " << o.sequential_rot_deg << " deg / " << o.sequential_trans_m * 1e3 << " mm as tracked"
+                << (std::isfinite(o.refined_rot_deg) ? ", " + std::to_string(o.refined_rot_deg) + " deg / " +
+                                                           std::to_string(o.refined_trans_m * 1e3) + " mm refined"
+                                                     : std::string());
+    std::cout << "\n";
+  }
+  if (!s.scores.unmatched_true_objects.empty()) {
+    std::cout << "  not found:";
+    for (const std::string& id : s.scores.unmatched_true_objects) std::cout << " " << id;
+    std::cout << "\n";
+  }
+  std::cout << "  push error: translate median " << s.scores.translate_push_error_median_m << " m, rotate median "
+            << s.scores.rotate_push_error_median_deg << " deg; tracking median " << s.scores.tracking_error_median_m
+            << " m / " << s.scores.tracking_error_median_deg << " deg\n";
+  for (const std::string& w : r.warnings) std::cout << "  warning: " << w << "\n";
 }
 
 /// --out, --frames and --seed, shared by the subcommands that write captures.
@@ -204,6 +239,18 @@ int main(int argc, char** argv) {
   explore_cmd->add_option("--data-dir", explore.data_dir, "Data folder with objects/ycb (default: $TACTEX_DATA_DIR)");
   explore_cmd->add_flag("--print-config", print_config, "Print the effective configuration as JSON and exit");
 
+  tactex::RefineOptions refine;
+  std::uint64_t refine_seed = 0;
+  auto* refine_cmd = app.add_subcommand(
+      "refine", "Track, merge and refine every object's poses over a recorded capture, no simulator (explore's outputs)");
+  refine_cmd->add_option("capture", refine.capture, "Capture folder (tactex capture / explore / import)")->required();
+  refine_cmd->add_option("--out", refine.out, "Output folder (replaced when complete)")->required();
+  refine_cmd->add_option("--config", refine.config, "Configuration (YAML as for explore; its filter, perception, tracking and refine sections)");
+  auto* refine_seed_option = refine_cmd->add_option("--seed", refine_seed, "Seed of every random choice (overrides the configuration's)");
+  refine_cmd->add_option("--scene", refine.scene, "Scene file whose true meshes score the models (Chamfer, completeness)");
+  refine_cmd->add_flag("!--no-refine", refine.refine, "Tracking and merging only (refine.enabled off): the sequential poses");
+  refine_cmd->add_flag("!--no-pictures", refine.pictures, "Do not write overlays/");
+
   tactex::RefineScansOptions refine_scans;
   auto* refine_scans_cmd = app.add_subcommand(
       "refine-scans", "Register a folder of range scans with no initial guess: FPFH + RANSAC, pairwise ICP, joint Ceres refinement (summary.json, merged.ply)");
@@ -237,33 +284,12 @@ int main(int argc, char** argv) {
         std::cout << tactex::experiments::exploreSettingsJson(settings) << "\n";
         return 0;
       }
-      const tactex::ExploreSummary s = tactex::runExplore(explore);
-      const tactex::experiments::ExploreResult& r = s.result;
-      std::cout << "explore: " << tactex::experiments::toString(r.status) << ", " << r.objects.size() << " object(s), "
-                << r.steps.size() << " step(s), " << r.tracker->observations().size() << " state(s) in " << r.wall_seconds
-                << " s (sensing " << r.seconds.sensing << ", perception " << r.seconds.perception << ", planning "
-                << r.seconds.planning << ", physics " << r.seconds.physics << ")\n";
-      for (const tactex::experiments::ObjectScore& o : s.scores.objects) {
-        std::cout << "  " << (o.id.empty() ? "-" : o.id) << (o.true_id.empty() ? "" : " = " + o.true_id) << ": "
-                  << (o.movable ? "movable" : "not movable") << ", " << o.pushes << " push(es), stop " << o.stop_reason;
-        if (std::isfinite(o.recall))
-          std::cout << "; recall " << o.recall << ", false positives " << o.false_positive_rate << ", IoU " << o.iou;
-        if (std::isfinite(o.recall_grabcut))
-          std::cout << " (GrabCut: " << o.recall_grabcut << ", " << o.false_positive_rate_grabcut << ")";
-        if (std::isfinite(o.chamfer_mean_m))
-          std::cout << "; Chamfer " << o.chamfer_mean_m * 1e3 << " mm (p95 " << o.chamfer_p95_m * 1e3 << "), completeness " << o.completeness;
-        std::cout << "\n";
-      }
-      if (!s.scores.unmatched_true_objects.empty()) {
-        std::cout << "  not found:";
-        for (const std::string& id : s.scores.unmatched_true_objects) std::cout << " " << id;
-        std::cout << "\n";
-      }
-      std::cout << "  push error: translate median " << s.scores.translate_push_error_median_m << " m, rotate median "
-                << s.scores.rotate_push_error_median_deg << " deg; tracking median " << s.scores.tracking_error_median_m
-                << " m / " << s.scores.tracking_error_median_deg << " deg\n";
-      for (const std::string& w : r.warnings) std::cout << "  warning: " << w << "\n";
+      printExploreSummary("explore", tactex::runExplore(explore));
       std::cout << "  wrote " << explore.out << "/ (summary.json, trace.jsonl, models/, masks/, overlays/, capture/)\n";
+    } else if (*refine_cmd) {
+      if (*refine_seed_option) refine.seed = refine_seed;
+      printExploreSummary("refine", tactex::runRefine(refine));
+      std::cout << "  wrote " << refine.out << "/ (summary.json, trace.jsonl, models/, masks/, overlays/)\n";
     } else if (*render_cmd) {
       const tactex::Scene scene = tactex::loadScene(scene_path);
       printSummary(render.out, tactex::runCapture(scene, std::vector<tactex::PushAction>{}, render));

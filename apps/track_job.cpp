@@ -70,31 +70,9 @@ TrackSummary trackCapture(const TrackOptions& options, const Scene* scene) {
   // Observations (perception's view) and, apart, the ground truth.
   std::vector<Observation> views;
   std::vector<Truth> truth(static_cast<size_t>(states));
-  for (int s = 0; s < states; ++s) {
-    const std::vector<size_t> indices = capture.framesOfState(s);
-    if (indices.empty()) throw InputError(options.capture, "no frames of state " + std::to_string(s));
-    std::vector<RgbdFrame> frames;
-    for (size_t i : indices) frames.push_back(loadFrame(capture, i));
-    truth[static_cast<size_t>(s)].instance = frames.front().instance;
-    for (RgbdFrame& f : frames) {
-      f.instance = {};
-      f.depth_ground_truth = {};
-    }
-    std::vector<const RgbdFrame*> pointers;
-    for (const RgbdFrame& f : frames) pointers.push_back(&f);
-    views.push_back(perception::observe(pointers, camera, s, options.tracker.observation));
-  }
-
-  // Where the robot pushed (its own knowledge, not ground truth), in the camera frame.
-  std::vector<std::optional<Eigen::Vector3d>> pushed(static_cast<size_t>(states));
-  if (capture.T_world_camera)
-    for (const CaptureAction& a : capture.actions) {
-      if (a.after_state < 0 || a.after_state + 1 >= states) continue;
-      const PushAction action = fromCaptureAction(a);
-      if (action.type == PushAction::Type::kWaypoints) continue;
-      pushed[static_cast<size_t>(a.after_state)] =
-          capture.T_world_camera->inverse() * Vec3(action.contact.x(), action.contact.y(), action.height);
-    }
+  for (int s = 0; s < states; ++s)
+    views.push_back(perception::observeCaptureState(capture, s, options.tracker.observation, &truth[static_cast<size_t>(s)].instance));
+  const std::vector<std::optional<Eigen::Vector3d>> pushed = pushPointsCamera(capture);
 
   perception::SceneTracker tracker(camera, options.tracker);
   tracker.start(std::move(views.front()));

@@ -104,4 +104,18 @@ planner:
 explore: {frames: 5, growth_window: 3, known_overlap: 0.3, max_landings: 4, max_objects: 20, max_pushes: 16,
   max_stuck_pushes: 2, min_growth: 0.02, min_model_points: 300, stop_rotation_deg: 360.0, tried_distance: 0.03}
 
-refine: {enabled: false}
+refine:
+  edge_margin: 2
+  enabled: true
+  fallback_rotation_sigma_deg: 1.0
+  fallback_translation_sigma: 0.002
+  mask_depth_tolerance: 0.01
+  max_curvature: 0.08
+  min_view_points: 50
+  normal_max_distance: 0.01
+  normal_window: 3
+  prior_sigma: 0.001
+  solver: {loss: huber, loss_scale: 0.0015, max_correspondence_distance: 0.006, max_normal_angle_deg: 45.0,
+    max_points_per_view: 300, min_pair_correspondences: 100, outer_iterations: 8, point_sigma: 0.0015,
+    rotation_tolerance: 0.0002, solver_iterations: 15, translation_tolerance: 0.0001}
+  whole_views: true

@@ -85,9 +85,10 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
   // Ground truth from the run's capture.
   Truth truth;
   Capture capture;
-  const bool have_capture = fs::exists(dir / "capture" / "capture.yaml");
+  const fs::path capture_dir = info.capture.empty() ? dir / "capture" : fs::path(info.capture);
+  const bool have_capture = fs::exists(capture_dir / "capture.yaml");
   if (have_capture) {
-    capture = readCapture((dir / "capture").string());
+    capture = readCapture(capture_dir.string());
     for (const CaptureObject& o : capture.objects) truth.by_mask[o.mask_value] = &o;
     for (int s = 0; s < states && s < capture.stateCount(); ++s) {
       const std::vector<size_t> frames = capture.framesOfState(s);
@@ -230,13 +231,72 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
       }
       oj["model"] = mj;
     }
+    const Vec3 centroid_object = matched && trueObject(matched->id) ? objectCentroid(*trueObject(matched->id)) : Vec3::Zero();
+    // Pose errors of the chain from state 0 (the model's frame), median over the states after the
+    // object's first push: as tracked, and refined (the model's chain after refinement).
+    if (o.refinement.ran) {
+      const ObjectRefinement& r = o.refinement;
+      oj["refinement"] = {{"status", perception::toString(r.status)}, {"solver_status", solvers::toString(r.solver_status)},
+                          {"views", r.views}, {"view_states", r.view_states}, {"view_points", r.view_points}, {"priors", r.priors}, {"pairs", r.pairs}, {"outer_iterations", r.outer_iterations},
+                          {"solver_iterations", r.solver_iterations}, {"initial_cost", r.initial_cost},
+                          {"final_cost", r.final_cost}, {"seconds", r.seconds}};
+    }
+    // The pose chain per state (the model's, refined when refinement ran, and as tracked), and its
+    // errors from state 0 where the capture has the truth: per state, and the median over the
+    // states after the object's first push ("pose_error").
+    if (model && model->size() > 0) {
+      const bool refined = o.refinement.ran;
+      const std::vector<Isometry3>* sequential = refined ? &o.refinement.T_camera_obj_sequential : nullptr;
+      const int last_state = refined ? static_cast<int>(sequential->size()) - 1 : model->lastState();
+      const std::optional<Isometry3> T_true_0 = matched ? truePose(matched->id, 0) : std::nullopt;
+      const bool at_centroid = matched && trueObject(matched->id);
+      const auto error = [&](const Isometry3& T_camera_obj_s, const Isometry3& T_camera_obj_0, const Isometry3& T_true) {
+        const Isometry3 T_estimate = T_wc * T_camera_obj_s * T_camera_obj_0.inverse() * T_wc.inverse() * *T_true_0;
+        return poseError(T_estimate, T_true, centroid_object, matched->symmetric);
+      };
+      const auto matrix = [](const Isometry3& T) {
+        const auto m = toRowMajor(T);
+        return json(std::vector<double>(m.begin(), m.end()));
+      };
+      std::vector<double> seq_t, seq_r, ref_t, ref_r;
+      json poses = json::array();
+      for (int s2 = 0; s2 <= last_state; ++s2) {
+        json pj = {{"state", s2}, {"T_camera_obj", matrix(model->T_camera_obj(s2))}};
+        const Isometry3& T_seq = sequential ? (*sequential)[static_cast<size_t>(s2)] : model->T_camera_obj(s2);
+        if (sequential) pj["T_camera_obj_sequential"] = matrix(T_seq);
+        const std::optional<Isometry3> T_true = matched ? truePose(matched->id, s2) : std::nullopt;
+        if (T_true && T_true_0) {
+          const PoseError es = error(T_seq, sequential ? sequential->front() : model->T_camera_obj(0), *T_true);
+          pj["error_sequential"] = {{"trans_m", es.translation}, {"rot_deg", es.rotation * kDeg}};
+          if (s2 >= std::max(1, o.first_state)) seq_t.push_back(es.translation), seq_r.push_back(es.rotation * kDeg);
+          if (refined) {
+            const PoseError er = error(model->T_camera_obj(s2), model->T_camera_obj(0), *T_true);
+            pj["error_refined"] = {{"trans_m", er.translation}, {"rot_deg", er.rotation * kDeg}};
+            if (s2 >= std::max(1, o.first_state)) ref_t.push_back(er.translation), ref_r.push_back(er.rotation * kDeg);
+          }
+        }
+        poses.push_back(pj);
+      }
+      oj["poses"] = poses;
+      if (!seq_t.empty()) {
+        score.sequential_trans_m = median(seq_t), score.sequential_rot_deg = median(seq_r);
+        json pe = {{"sequential", {{"trans_m", score.sequential_trans_m}, {"rot_deg", score.sequential_rot_deg}}},
+                   {"refined", nullptr}, {"states", seq_t.size()},
+                   {"measured_at", at_centroid ? "true centroid" : "object frame origin"}};
+        if (!ref_t.empty()) {
+          score.refined_trans_m = median(ref_t), score.refined_rot_deg = median(ref_r);
+          pe["refined"] = {{"trans_m", score.refined_trans_m}, {"rot_deg", score.refined_rot_deg}};
+        }
+        oj["pose_error"] = pe;
+      }
+    }
     // Steps, scored against the true motion.
     oj["steps"] = json::array();
-    const Vec3 centroid_object = matched && trueObject(matched->id) ? objectCentroid(*trueObject(matched->id)) : Vec3::Zero();
     for (const int index : o.steps) {
       const ExploreStep& st = result.steps[static_cast<size_t>(index)];
       // "state": the state the push led to (for a push not executed, the one it would have).
-      json sj = {{"state", st.from_state + 1}, {"action", st.kind}, {"status", st.status}, {"planned", motionJson(st.planned)}};
+      json sj = {{"state", st.from_state + 1}, {"action", st.kind}, {"status", st.status}};
+      if (st.has_plan) sj["planned"] = motionJson(st.planned);
       if (st.tracked && st.moved_model == o.id) sj["perceived"] = motionJson(st.perceived);
       const std::optional<Isometry3> T_old = matched && st.executed ? truePose(matched->id, st.from_state) : std::nullopt;
       const std::optional<Isometry3> T_new = matched && st.executed ? truePose(matched->id, st.from_state + 1) : std::nullopt;
@@ -244,11 +304,13 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
         const Vec3 c_old = *T_old * centroid_object, c_new = *T_new * centroid_object;
         const PlanarMotion executed{c_new.x() - c_old.x(), c_new.y() - c_old.y(), std::remainder(yawOf(*T_new) - yawOf(*T_old), 2 * M_PI)};
         sj["executed"] = motionJson(executed);
-        const double et = std::hypot(executed.dx - st.planned.dx, executed.dy - st.planned.dy);
-        const double er = std::abs(std::remainder(executed.dtheta - st.planned.dtheta, 2 * M_PI)) * kDeg;
-        sj["push_error"] = {{"trans_m", et}, {"rot_deg", er}};
-        if (st.kind == "translate") translate_errors.push_back(et);
-        if (st.kind == "rotate") rotate_errors.push_back(er);
+        if (st.has_plan) {
+          const double et = std::hypot(executed.dx - st.planned.dx, executed.dy - st.planned.dy);
+          const double er = std::abs(std::remainder(executed.dtheta - st.planned.dtheta, 2 * M_PI)) * kDeg;
+          sj["push_error"] = {{"trans_m", et}, {"rot_deg", er}};
+          if (st.kind == "translate") translate_errors.push_back(et);
+          if (st.kind == "rotate") rotate_errors.push_back(er);
+        }
         if (st.tracked && st.moved_model == o.id) {
           const Isometry3 T_estimate = T_wc * st.report.tracking.T_motion * T_wc.inverse() * *T_old;
           const PoseError e = poseError(T_estimate, *T_new, centroid_object, matched->symmetric);
@@ -301,7 +363,8 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
       const ExploredObject& o = result.objects[static_cast<size_t>(st.object)];
       const PushAction& a = st.action;
       json tj = {{"step", k}, {"object", o.id}, {"candidate", o.candidate}, {"from_state", st.from_state}, {"kind", st.kind},
-                 {"executed", st.executed}, {"status", st.status}, {"planned", motionJson(st.planned)}};
+                 {"executed", st.executed}, {"status", st.status}};
+      if (st.has_plan) tj["planned"] = motionJson(st.planned);
       if (!st.detail.empty()) tj["detail"] = st.detail;
       if (!st.plan_status.empty()) tj["plan"] = {{"status", st.plan_status}, {"seconds", st.plan_seconds}};
       if (st.has_action) {

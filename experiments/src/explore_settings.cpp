@@ -30,8 +30,8 @@ std::string ExploreLoopSettings::validate() const {
 }
 
 std::string RefineSection::validate() const {
-  if (enabled) return "enabled: multi-view refinement is not available yet (the refinement issue); set it to false";
-  return "";
+  if (const std::string p = model.multiview.validate(); !p.empty()) return "solver." + p;  // the YAML's nesting
+  return model.validate();
 }
 
 perception::SceneTrackerSettings defaultTracking() {

@@ -24,6 +24,7 @@ const char* toString(StopReason reason) {
     case StopReason::kNotMovable: return "not_movable";
     case StopReason::kNotPushable: return "not_pushable";
     case StopReason::kManipulatorFailed: return "manipulator_failed";
+    case StopReason::kCaptureEnd: return "capture_end";
   }
   return "?";
 }
@@ -35,6 +36,19 @@ const char* toString(ExploreStatus status) {
     case ExploreStatus::kNoCandidates: return "no_candidates";
   }
   return "?";
+}
+
+PlanarMotion planarMotion(const Isometry3& T_motion_camera, const Isometry3& T_world_camera, const Vec3& c) {
+  const Isometry3 T = T_world_camera * T_motion_camera * T_world_camera.inverse();
+  const Vec3 moved = T * c - c;
+  return {moved.x(), moved.y(), yawOf(T)};
+}
+
+Isometry3 supportFrame(const perception::Plane& plane, const Isometry3& T_wc) {
+  // The plane in the world frame: n_w = R_wc n_c, d_w = d_c - n_w . t_wc.
+  const Vec3 n_world = T_wc.linear() * plane.normal;
+  const double d_world = plane.d - n_world.dot(T_wc.translation());
+  return planning::planeFrame(n_world, d_world, Vec3::UnitX());
 }
 
 namespace {
@@ -61,12 +75,6 @@ PushAction toWorld(PushAction a, const Isometry3& T_world_plane) {
   return a;
 }
 
-/// A camera-frame motion as a planar motion of world point `c` (the footprint's centre).
-PlanarMotion planarMotion(const Isometry3& T_motion_camera, const Isometry3& T_world_camera, const Vec3& c) {
-  const Isometry3 T = T_world_camera * T_motion_camera * T_world_camera.inverse();
-  const Vec3 moved = T * c - c;
-  return {moved.x(), moved.y(), yawOf(T)};
-}
 
 std::vector<Eigen::Vector3f> posed(const perception::ObjectModel& m, int state) {
   const Eigen::Isometry3f T = m.T_camera_obj(state).cast<float>();
@@ -96,11 +104,8 @@ class Explorer {
       result_.status = ExploreStatus::kNoPlane;
       return finish(t0);
     }
-    // The plane in the world frame: n_w = R_wc n_c, d_w = d_c - n_w . t_wc.
     const Isometry3& T_wc = camera_.T_world_camera;
-    const Vec3 n_world = T_wc.linear() * plane.plane.normal;
-    const double d_world = plane.plane.d - n_world.dot(T_wc.translation());
-    result_.T_world_plane = planning::planeFrame(n_world, d_world, Vec3::UnitX());
+    result_.T_world_plane = supportFrame(plane.plane, T_wc);
     T_camera_plane_ = T_wc.inverse() * result_.T_world_plane;
 
     perception::CandidateResult first = tracker_->candidates();
@@ -475,6 +480,12 @@ class Explorer {
     ExploredObject& me = result_.objects[static_cast<size_t>(object_index)];
     me.stop_reason = *stop;
     if (const perception::ObjectModel* m = model(me.id)) me.movable = m->movable;
+    if (settings_.refine.enabled && me.movable && model(me.id)) refine(me);
+  }
+
+  void refine(ExploredObject& o) {
+    refineExploredObject(*tracker_, o, settings_.refine);
+    result_.seconds.refinement += o.refinement.seconds;
   }
 
   void addObject(ExploredObject o, ExploreStep step) {
@@ -620,6 +631,34 @@ class Explorer {
 };
 
 }  // namespace
+
+void refineExploredObject(perception::SceneTracker& tracker, ExploredObject& o, const RefineSection& settings) {
+  const auto t = Clock::now();
+  const perception::ModelRefinementResult r = tracker.refineModel(o.id, settings.model);
+  ObjectRefinement& out = o.refinement;
+  if (out.ran && !out.T_camera_obj_sequential.empty()) {  // refined before: keep the tracked chain of then
+    const size_t known = out.T_camera_obj_sequential.size();
+    // Motions compose on the left (T(s) = T_motion T(s - 1)): the new motions since state known - 1.
+    const Isometry3 T_then = r.T_camera_obj_sequential[known - 1].inverse() * out.T_camera_obj_sequential[known - 1];
+    for (size_t s = known; s < r.T_camera_obj_sequential.size(); ++s)
+      out.T_camera_obj_sequential.push_back(r.T_camera_obj_sequential[s] * T_then);
+  } else {
+    out.T_camera_obj_sequential = r.T_camera_obj_sequential;
+  }
+  out.ran = true;
+  out.status = r.status;
+  out.solver_status = r.multiview.status;
+  out.views = static_cast<int>(r.view_states.size());
+  out.view_states = r.view_states;
+  out.view_points = r.view_points;
+  out.priors = r.priors;
+  out.pairs = static_cast<int>(r.multiview.pairs.size());
+  out.outer_iterations = r.multiview.outer_iterations;
+  out.solver_iterations = r.multiview.solver_iterations;
+  out.initial_cost = r.multiview.initial_cost;
+  out.final_cost = r.multiview.final_cost;
+  out.seconds = since(t);
+}
 
 ExploreResult explore(Sensor& sensor, Manipulator& manipulator, const ExploreSettings& settings, const ExploreRecorder& recorder) {
   if (const std::string problem = settings.validate(); !problem.empty()) throw std::invalid_argument("ExploreSettings: " + problem);

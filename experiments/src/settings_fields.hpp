@@ -218,6 +218,37 @@ void visitFields(V& v, ExploreLoopSettings& s) {
 }
 
 template <class V>
+void visitFields(V& v, RefineSection& s) {
+  v.value("enabled", s.enabled);
+  perception::ModelRefinementSettings& m = s.model;
+  v.value("whole_views", m.whole_views);
+  v.value("mask_depth_tolerance", m.mask_depth_tolerance);
+  v.value("edge_margin", m.edge_margin);
+  v.value("normal_window", m.normal_window);
+  v.value("normal_max_distance", m.normal_max_distance);
+  v.value("max_curvature", m.max_curvature);
+  v.value("min_view_points", m.min_view_points);
+  v.value("prior_sigma", m.prior_sigma);
+  v.value("fallback_rotation_sigma_deg", m.fallback_rotation_sigma_deg);
+  v.value("fallback_translation_sigma", m.fallback_translation_sigma);
+  v.section("solver", [&] {
+    solvers::MultiViewSettings& o = m.multiview;
+    v.value("max_correspondence_distance", o.max_correspondence_distance);
+    v.value("max_normal_angle_deg", o.max_normal_angle_deg);
+    using L = solvers::RefinementLoss;
+    v.choice("loss", o.loss, Names<L>{{"none", L::kNone}, {"huber", L::kHuber}, {"cauchy", L::kCauchy}});
+    v.value("loss_scale", o.loss_scale);
+    v.value("point_sigma", o.point_sigma);
+    v.value("max_points_per_view", o.max_points_per_view);
+    v.value("min_pair_correspondences", o.min_pair_correspondences);
+    v.value("outer_iterations", o.outer_iterations);
+    v.value("solver_iterations", o.solver_iterations);
+    v.value("translation_tolerance", o.translation_tolerance);
+    v.value("rotation_tolerance", o.rotation_tolerance);
+  });
+}
+
+template <class V>
 void visitFields(V& v, ExploreSettings& s) {
   v.value("seed", s.seed);
   v.section("filter", [&] { visitFields(v, s.filter); });
@@ -225,7 +256,7 @@ void visitFields(V& v, ExploreSettings& s) {
   v.section("tracking", [&] { visitFields(v, s.tracking); });
   v.section("planner", [&] { visitFields(v, s.planning); });
   v.section("explore", [&] { visitFields(v, s.explore); });
-  v.section("refine", [&] { v.value("enabled", s.refine.enabled); });
+  v.section("refine", [&] { visitFields(v, s.refine); });
 }
 
 }  // namespace tactex::experiments

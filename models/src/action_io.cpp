@@ -260,4 +260,17 @@ PushAction fromCaptureAction(const CaptureAction& c) {
   return a;
 }
 
+std::vector<std::optional<Vec3>> pushPointsCamera(const Capture& capture) {
+  const int states = capture.stateCount();
+  std::vector<std::optional<Vec3>> pushed(static_cast<size_t>(std::max(states, 0)));
+  if (!capture.T_world_camera) return pushed;
+  for (const CaptureAction& a : capture.actions) {
+    if (a.after_state < 0 || a.after_state + 1 >= states) continue;
+    const PushAction action = fromCaptureAction(a);
+    if (action.type == PushAction::Type::kWaypoints) continue;
+    pushed[static_cast<size_t>(a.after_state)] = capture.T_world_camera->inverse() * Vec3(action.contact.x(), action.contact.y(), action.height);
+  }
+  return pushed;
+}
+
 }  // namespace tactex

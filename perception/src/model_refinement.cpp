@@ -13,12 +13,13 @@ solvers::MultiViewSettings modelRefinementDefaults() {
   s.max_correspondence_distance = 0.006;  // m: a few mm of drift over a run of pushes still pairs up
   s.loss_scale = 0.0015;                  // m: about 1.5 sigma of the averaged depth at 0.5-1 m
   s.point_sigma = 0.0015;
-  s.max_points_per_view = 500;           // a view holds 1e3-1e4 points; 500 sources per view and pair suffice
+  s.max_points_per_view = 300;           // a view holds 1e3-1e4 points; 300 sources per view and pair suffice
+                                          // (17 views: 136 pairs, 8e4 residuals)
   s.min_pair_correspondences = 100;
   s.outer_iterations = 8;
   s.solver_iterations = 15;
-  s.translation_tolerance = 2e-5;         // m: 0.02 mm and ...
-  s.rotation_tolerance = 5e-5;            // rad ... 0.003 deg per outer iteration: far below the depth noise
+  s.translation_tolerance = 1e-4;         // m: 0.1 mm and ...
+  s.rotation_tolerance = 2e-4;            // rad ... 0.01 deg per outer iteration: far below the depth noise
   return s;
 }
 

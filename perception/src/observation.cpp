@@ -1,6 +1,8 @@
 #include <tactex/perception/initial_push.hpp>
 #include <tactex/perception/observation.hpp>
 
+#include <tactex/models/error.hpp>
+
 #include <stdexcept>
 
 namespace tactex::perception {
@@ -25,6 +27,22 @@ Observation observe(const std::vector<const RgbdFrame*>& frames, const PinholeCa
   o.cloud = toCameraCloud(o.frame, camera);
   o.normals = organizedNormals(o.cloud, settings.normal_radius);
   return o;
+}
+
+Observation observeCaptureState(const Capture& capture, int state, const ObservationSettings& settings,
+                                Image<std::uint16_t>* instance) {
+  const std::vector<size_t> indices = capture.framesOfState(state);
+  if (indices.empty()) throw InputError(capture.root, "no frames of state " + std::to_string(state));
+  std::vector<RgbdFrame> frames;
+  for (const size_t i : indices) frames.push_back(loadFrame(capture, i));
+  if (instance) *instance = frames.front().instance;
+  for (RgbdFrame& f : frames) {  // perception never sees ground truth
+    f.instance = {};
+    f.depth_ground_truth = {};
+  }
+  std::vector<const RgbdFrame*> pointers;
+  for (const RgbdFrame& f : frames) pointers.push_back(&f);
+  return observe(pointers, capture.camera(), state, settings);
 }
 
 }  // namespace tactex::perception

@@ -69,6 +69,13 @@ TEST(Explore, ATinySceneIsExploredEndToEnd) {
   ASSERT_TRUE(s["push_error"]["translate_median_m"].is_number());
   EXPECT_LE(s["push_error"]["translate_median_m"].get<double>(), 0.02);
   EXPECT_LE(s["tracking_error"]["median_trans_m"].get<double>(), 0.005);
+  // refine.enabled (the default): the box's poses refined when it was done, better than tracked.
+  EXPECT_EQ(box["refinement"]["status"], "ok");
+  EXPECT_GT(s["time_split_s"]["refinement"].get<double>(), 0.0);
+  const json& pose = box["pose_error"];
+  ASSERT_TRUE(pose["refined"].is_object()) << pose.dump();
+  EXPECT_LT(pose["refined"]["rot_deg"].get<double>(), pose["sequential"]["rot_deg"].get<double>());
+  EXPECT_LT(pose["refined"]["trans_m"].get<double>(), 0.003);
   // One trace record per step, in the summary's order.
   std::ifstream trace(out / "trace.jsonl");
   size_t lines = 0;

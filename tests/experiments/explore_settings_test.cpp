@@ -63,8 +63,9 @@ TEST(ExploreSettings, BadDocumentsGiveOneLineErrorsNamingFileLineAndKey) {
   EXPECT_NE(errorOf("explore: {frames: 2, frames: 3}\n").find("repeated key"), std::string::npos);
   EXPECT_NE(errorOf("planner: [1,\n").find("cfg.yaml:2: malformed YAML"), std::string::npos);
   EXPECT_NE(errorOf("explore: {frames: 0}\n").find("cfg.yaml: explore.frames must be >= 1"), std::string::npos);
-  EXPECT_NE(errorOf("refine: {enabled: true}\n").find("refine.enabled: multi-view refinement is not available"),
-            std::string::npos);
+  EXPECT_NE(errorOf("refine: {prior_sigma: 0}\n").find("refine.prior_sigma must be positive"), std::string::npos)
+      << errorOf("refine: {prior_sigma: 0}\n");
+  EXPECT_NE(errorOf("refine: {solver: {loss: squared}}\n").find("refine.solver.loss: unknown value 'squared'"), std::string::npos);
   for (const std::string& e : {errorOf("planner:\n  bogus: 3\n"), errorOf("planner: [1,\n")})
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   EXPECT_NE(test::inputError([] { loadExploreSettings("/nonexistent/explore.yaml"); }).find("/nonexistent/explore.yaml"),

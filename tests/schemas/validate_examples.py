@@ -11,7 +11,8 @@ Usage: /usr/bin/python3 tests/schemas/validate_examples.py <source_dir> <path-to
 4. every tests/fixtures/actions/good/*.yaml is valid against schemas/tactex-actions-1.schema.json
    (and there is at least one), every tests/fixtures/actions/schema_bad/*.yaml is rejected;
 5. `tactex explore` on tests/fixtures/scenes/good/one_box.yaml writes a summary.json valid against
-   schemas/summary.schema.json, and hand-broken copies of it are rejected.
+   schemas/summary.schema.json, and hand-broken copies of it are rejected; `tactex refine` on that
+   run's capture writes one valid against the same schema.
 
 Prints one line per check and a final line "schemas: N passed, M failed"; exits non-zero on any
 failure. Needs Debian's python3-jsonschema and python3-yaml (hence /usr/bin/python3).
@@ -259,6 +260,22 @@ def check_summary(source, tactex, results):
             return
         with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
             summary = json.load(f)
+        refined = os.path.join(tmp, "refined")
+        command = [tactex, "refine", os.path.join(out, "capture"), "--scene", scene, "--out", refined, "--no-pictures"]
+        try:
+            run = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                 timeout=RENDER_TIMEOUT_S)
+            if run.returncode != 0:
+                results.fail("tactex refine", f"exit status {run.returncode}: " + one_line((run.stderr or run.stdout)[-400:]))
+            else:
+                with open(os.path.join(refined, "summary.json"), encoding="utf-8") as f:
+                    error = first_error(validator, json.load(f))
+                if error is None:
+                    results.ok("summary.json (tactex refine, one box)", "valid")
+                else:
+                    results.fail("summary.json (tactex refine, one box)", "rejected by the schema: " + error)
+        except (OSError, subprocess.TimeoutExpired) as e:
+            results.fail("tactex refine", "cannot run " + " ".join(command) + ": " + one_line(e))
     error = first_error(validator, summary)
     if error is None:
         results.ok("summary.json (tactex explore, one box)", "valid")
@@ -272,6 +289,10 @@ def check_summary(source, tactex, results):
     d = copy.deepcopy(summary); d["objects"][0]["stop_reason"] = "bored"; broken.append(("unknown stop_reason", d))
     d = copy.deepcopy(summary); d["objects"][0]["steps"][0]["planned"] = {"dx_m": 0.0}; broken.append(("partial motion", d))
     d = copy.deepcopy(summary); d["objects"][0]["movable"] = "yes"; broken.append(("movable not boolean", d))
+    if "pose_error" in summary["objects"][0]:
+        d = copy.deepcopy(summary); d["objects"][0]["pose_error"]["refined"] = "better"; broken.append(("pose_error.refined a string", d))
+    else:
+        results.fail("summary.json (tactex explore, one box)", "no pose_error for the box")
     for name, document in broken:
         error = first_error(validator, document)
         if error is None:

@@ -25,6 +25,7 @@ struct ExploreRunInfo {
   const std::vector<SceneObject>* true_objects = nullptr;  // true meshes (simulation), for model accuracy
   std::optional<Eigen::Vector2d> table_size;   // m, the true table (centred at the world origin), for the plane error
   bool pictures = true;                        // overlays/
+  std::string capture;                         // the capture holding the ground truth; "" = FOLDER/capture
 };
 
 /// The headline figures of summary.json (NaN where there is no ground truth).
@@ -37,6 +38,9 @@ struct ObjectScore {
   double recall_grabcut = NAN, false_positive_rate_grabcut = NAN;  // the last mask refined by GrabCut
   double chamfer_mean_m = NAN, chamfer_p95_m = NAN, completeness = NAN;
   size_t points = 0;
+  // Pose chain errors from state 0, median over the states after the first push (pose_error):
+  double sequential_trans_m = NAN, sequential_rot_deg = NAN;  // as tracked
+  double refined_trans_m = NAN, refined_rot_deg = NAN;        // after the multi-view refinement (refine.enabled)
 };
 
 struct ExploreScores {
@@ -48,8 +52,8 @@ struct ExploreScores {
   double plane_angle_error_deg = NAN, plane_distance_error_m = NAN;
 };
 
-/// Scores the run against the capture's ground truth (in `folder`/capture) and writes everything
-/// else into `folder`.
+/// Scores the run against the capture's ground truth (info.capture, by default `folder`/capture)
+/// and writes everything else into `folder`.
 ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult& result, const ExploreSettings& settings,
                                   const ExploreRunInfo& info);
 

@@ -7,7 +7,7 @@
 //   tracking:   change sets, ICP tracking, models, projection (perception::SceneTrackerSettings)
 //   planner:    planning::PlannerSettings, with `push` (push geometry) and `footprint`
 //   explore:    frames per state, budgets, the stopping rule
-//   refine:     multi-view refinement (the refinement issue; not available yet)
+//   refine:     multi-view refinement of each object's poses when it is done (perception::ModelRefinementSettings)
 
 #include <tactex/perception/initial_push.hpp>
 #include <tactex/perception/scene_tracker.hpp>
@@ -61,7 +61,9 @@ struct ExploreLoopSettings {
 };
 
 struct RefineSection {
-  bool enabled = false;  // multi-view refinement when an object is done (the refinement issue)
+  bool enabled = true;  // multi-view refinement of an object's poses when its exploration ends, the model
+                        // rebuilt from them (perception/model_refinement.hpp)
+  perception::ModelRefinementSettings model;
   std::string validate() const;
 };
 

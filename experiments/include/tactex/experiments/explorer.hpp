@@ -27,6 +27,13 @@ struct PlanarMotion {
   double dtheta = 0.0;        // rad, counter-clockwise seen from above
 };
 
+/// A camera-frame motion as a planar motion of world point `c_world` (the footprint's centre).
+PlanarMotion planarMotion(const Isometry3& T_motion_camera, const Isometry3& T_world_camera, const Vec3& c_world);
+
+/// The perceived support (plane n . p + d = 0 in the camera frame) as the planning frame in the world:
+/// z along its normal, x the world's x projected on it.
+Isometry3 supportFrame(const perception::Plane& plane_camera, const Isometry3& T_world_camera);
+
 enum class StopReason {
   kRotation,       // cumulative rotation reached explore.stop_rotation_deg
   kNoGrowth,       // the model grew by at most min_growth over growth_window pushes
@@ -36,6 +43,7 @@ enum class StopReason {
   kNotMovable,     // the initial push produced no change set (blocked, too heavy or fixed)
   kNotPushable,    // no initial push could be made (no side face, or the arm refused it)
   kManipulatorFailed,  // the arm (or the simulation) failed during a push
+  kCaptureEnd,     // offline (refineCapture): the recorded capture ended
 };
 const char* toString(StopReason reason);  // "rotation", "no_growth", "budget", "stuck", ...
 
@@ -49,6 +57,7 @@ struct ExploreStep {
   bool executed = false;
   std::string status;              // the arm's status, or why the push was not executed
   std::string detail;              // the arm's detail (e.g. what blocked it)
+  bool has_plan = true;            // `planned` is known (false: a recorded push replayed offline)
   PlanarMotion planned;            // what the planner meant the object to do (initial: the push's length)
   PlanarMotion perceived;          // tracking's estimate (world frame), when tracked
   bool tracked = false;
@@ -58,6 +67,20 @@ struct ExploreStep {
   double plan_seconds = 0.0;
   Eigen::Vector2d footprint_centre = Eigen::Vector2d::Zero();  // world xy of the object's centre before the push
   double sensing_seconds = 0.0, perception_seconds = 0.0, physics_seconds = 0.0;
+};
+
+/// The multi-view refinement of an object's poses when its exploration ended (refine.enabled).
+struct ObjectRefinement {
+  bool ran = false;
+  perception::ModelRefinementStatus status = perception::ModelRefinementStatus::kTooFewViews;
+  solvers::RefinementStatus solver_status = solvers::RefinementStatus::kOk;
+  int views = 0, priors = 0, pairs = 0, outer_iterations = 0, solver_iterations = 0;
+  std::vector<int> view_states;      // per view: its state
+  std::vector<size_t> view_points;   // per view: its points
+  double initial_cost = 0.0, final_cost = 0.0, seconds = 0.0;
+  /// The pose chain as tracked (before any refinement), per state 0 .. the last refined one; the
+  /// model's own chain (the tracker's) is the refined one.
+  std::vector<Isometry3> T_camera_obj_sequential;
 };
 
 struct ExploredObject {
@@ -70,6 +93,7 @@ struct ExploredObject {
   double rotation_deg = 0.0;       // cumulative perceived rotation
   std::vector<int> steps;          // indices into ExploreResult::steps
   std::vector<size_t> model_sizes; // model points after each push
+  ObjectRefinement refinement;
 };
 
 enum class ExploreStatus { kOk, kNoPlane, kNoCandidates };
@@ -101,5 +125,10 @@ struct ExploreRecorder {
 
 ExploreResult explore(Sensor& sensor, Manipulator& manipulator, const ExploreSettings& settings,
                       const ExploreRecorder& recorder = {});
+
+/// The multi-view refinement of object `o`'s poses (SceneTracker::refineModel: its model is rebuilt
+/// from them) with its record in o.refinement. The chain as tracked is kept: an object refined
+/// before keeps its first tracked chain, extended by the motions tracked since.
+void refineExploredObject(perception::SceneTracker& tracker, ExploredObject& o, const RefineSection& settings);
 
 }  // namespace tactex::experiments

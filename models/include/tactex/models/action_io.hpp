@@ -12,6 +12,7 @@
 #include <tactex/models/push_action.hpp>
 #include <tactex/models/scene.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,5 +43,10 @@ CaptureAction toCaptureAction(const PushAction& action, int after_state);
 /// The inverse of toCaptureAction. Throws InputError "action after state N: problem" on an
 /// unknown type, an unknown or missing key, or a wrong number count.
 PushAction fromCaptureAction(const CaptureAction& action);
+
+/// Per state s of the capture: where the push after s touched (its contact at its height, camera
+/// frame, m): what the robot knew of its own push, not ground truth. None for the last state, for
+/// waypoint actions and when the capture has no T_world_camera.
+std::vector<std::optional<Vec3>> pushPointsCamera(const Capture& capture);
 
 }  // namespace tactex

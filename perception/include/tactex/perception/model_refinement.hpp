@@ -35,8 +35,8 @@ struct ModelRefinementSettings {
                                // their errors: n of them are not n times as sure)
   double fallback_rotation_sigma_deg = 1.0;  // deg ... a tracked transition without an information
   double fallback_translation_sigma = 0.002;  // m ... matrix gets this diagonal one
-  int min_view_points = 50;   // views with fewer change-set points are left out (their states keep
-                              // their tracked pose relative to the nearest view kept before them)
+  int min_view_points = 50;   // views with fewer points are left out (their states keep their tracked
+                              // pose relative to the nearest view kept before them)
   bool whole_views = true;           // SceneTracker::refineModel: views are the object's projected masks
                                      // (where the observed depth is within mask_depth_tolerance of the
   double mask_depth_tolerance = 0.01;  // model's, m), not only its change sets (refineModelPoses' masks)

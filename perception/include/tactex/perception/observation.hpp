@@ -3,6 +3,7 @@
 // frame, an organized camera-frame cloud with normals, and the colour image. Change sets, tracking
 // and projection all work on observations, so they run the same on simulated and real captures.
 
+#include <tactex/models/capture.hpp>
 #include <tactex/models/point_cloud.hpp>
 #include <tactex/perception/noisy_pixels.hpp>
 
@@ -35,5 +36,11 @@ struct Observation {
 /// std::invalid_argument like filterNoisyPixels on misuse (no frames, sizes differ).
 Observation observe(const std::vector<const RgbdFrame*>& frames, const PinholeCamera& camera, int state,
                     const ObservationSettings& settings = {});
+
+/// The observation of one state of a recorded capture (all its frames of that state), ground truth
+/// left out; the first frame's instance mask goes to `instance` when given (for scoring only).
+/// Throws InputError naming the capture (no frames of the state) or the file (loadFrame).
+Observation observeCaptureState(const Capture& capture, int state, const ObservationSettings& settings = {},
+                                Image<std::uint16_t>* instance = nullptr);
 
 }  // namespace tactex::perception
