@@ -105,7 +105,7 @@ explore: {frames: 5, growth_window: 3, known_overlap: 0.3, max_landings: 4, max_
   max_stuck_pushes: 2, min_growth: 0.02, min_model_points: 300, stop_rotation_deg: 360.0, tried_distance: 0.03}
 
 refine:
-  edge_margin: 2
+  edge_margin: 0
   enabled: true
   fallback_rotation_sigma_deg: 1.0
   fallback_translation_sigma: 0.002
@@ -113,7 +113,7 @@ refine:
   max_curvature: 0.08
   min_view_points: 50
   normal_max_distance: 0.01
-  normal_window: 3
+  normal_window: 2
   prior_sigma: 0.001
   solver: {loss: huber, loss_scale: 0.0015, max_correspondence_distance: 0.006, max_normal_angle_deg: 45.0,
     max_points_per_view: 300, min_pair_correspondences: 100, outer_iterations: 8, point_sigma: 0.0015,

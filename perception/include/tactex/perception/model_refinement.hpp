@@ -40,8 +40,9 @@ struct ModelRefinementSettings {
   bool whole_views = true;           // SceneTracker::refineModel: views are the object's projected masks
                                      // (where the observed depth is within mask_depth_tolerance of the
   double mask_depth_tolerance = 0.01;  // model's, m), not only its change sets (refineModelPoses' masks)
-  int edge_margin = 2;               // px: points this close to the border of their change set are left out
-  int normal_window = 3;             // px: a point's normal is the PCA of the object's points in this
+  int edge_margin = 0;               // px: points this close to the border of their mask are left out (the
+                                     // curvature test already drops silhouettes; small objects need their edges)
+  int normal_window = 2;             // px: a point's normal is the PCA of the object's points in this
                                      // window (2 r + 1)^2 ...
   double normal_max_distance = 0.01; // m ... within this of it;
   double max_curvature = 0.08;       // a point whose window is less planar (smallest eigenvalue over their
