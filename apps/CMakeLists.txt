@@ -14,7 +14,7 @@ endfunction()
 tactex_embed(${PROJECT_SOURCE_DIR}/configs/scenes/tabletop.yaml embeddedDefaultScene EMBEDDED_SCENE)
 tactex_embed(${PROJECT_SOURCE_DIR}/configs/actions/tabletop_demo.yaml embeddedDemoActions EMBEDDED_ACTIONS)
 
-add_executable(tactex main.cpp explore_job.cpp capture_job.cpp import_job.cpp inspect_job.cpp perception_eval.cpp track_job.cpp scripted_pushes.cpp tracking_eval.cpp push_test_job.cpp plan_job.cpp refine_scans_job.cpp refine_job.cpp ${EMBEDDED_SCENE} ${EMBEDDED_ACTIONS})
+add_executable(tactex main.cpp explore_job.cpp capture_job.cpp import_job.cpp inspect_job.cpp perception_eval.cpp track_job.cpp scripted_pushes.cpp tracking_eval.cpp push_test_job.cpp plan_job.cpp refine_scans_job.cpp refine_job.cpp sweep_job.cpp ${EMBEDDED_SCENE} ${EMBEDDED_ACTIONS})
 target_include_directories(tactex PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tactex PRIVATE tactex::experiments tactex::perception tactex::planning tactex::sim tactex::dep::opencv CLI11::CLI11 nlohmann_json::nlohmann_json)
 tactex_warnings(tactex)

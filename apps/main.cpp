@@ -6,6 +6,7 @@
 #include "inspect_job.hpp"
 #include "plan_job.hpp"
 #include "refine_job.hpp"
+#include "sweep_job.hpp"
 #include "refine_scans_job.hpp"
 #include "push_test_job.hpp"
 #include "perception_eval.hpp"
@@ -251,6 +252,26 @@ int main(int argc, char** argv) {
   refine_cmd->add_flag("!--no-refine", refine.refine, "Tracking and merging only (refine.enabled off): the sequential poses");
   refine_cmd->add_flag("!--no-pictures", refine.pictures, "Do not write overlays/");
 
+  auto* sweep_cmd = app.add_subcommand("sweep", "Parameter sweeps: run a sweep file's trials in worker processes, merge them into CSV");
+  sweep_cmd->require_subcommand(1);
+  tactex::SweepRunOptions sweep_run;
+  std::string sweep_shard;
+  auto* sweep_run_cmd = sweep_cmd->add_subcommand("run", "Run the trials not yet done (re-runs skip finished ones)");
+  sweep_run_cmd->add_option("spec", sweep_run.spec, "Sweep file (YAML, schemas/sweep.schema.json)")->required();
+  sweep_run_cmd->add_option("--out", sweep_run.out, "Sweep folder (trials/, sweep.json)")->required();
+  sweep_run_cmd->add_option("--jobs", sweep_run.jobs, "Worker processes at once")->capture_default_str();
+  sweep_run_cmd->add_option("--shard", sweep_shard, "I/N: run the I-th of N disjoint slices (default: SLURM_ARRAY_TASK_ID/COUNT, else all)");
+  sweep_run_cmd->add_option("--timeout", sweep_run.timeout, "Seconds per trial before it is killed and recorded as failed")->capture_default_str();
+  std::string sweep_merge_dir;
+  auto* sweep_merge_cmd = sweep_cmd->add_subcommand("merge", "Merge a sweep folder's trials into results.csv and steps.csv");
+  sweep_merge_cmd->add_option("folder", sweep_merge_dir, "Sweep folder")->required();
+  std::string sweep_trial_spec, sweep_trial_out, sweep_trial_id;
+  auto* sweep_trial_cmd = sweep_cmd->add_subcommand("trial", "One trial in this process (what a worker runs)");
+  sweep_trial_cmd->group("");  // internal
+  sweep_trial_cmd->add_option("spec", sweep_trial_spec, "Sweep file")->required();
+  sweep_trial_cmd->add_option("--out", sweep_trial_out, "Sweep folder")->required();
+  sweep_trial_cmd->add_option("--id", sweep_trial_id, "Trial id")->required();
+
   tactex::RefineScansOptions refine_scans;
   auto* refine_scans_cmd = app.add_subcommand(
       "refine-scans", "Register a folder of range scans with no initial guess: FPFH + RANSAC, pairwise ICP, joint Ceres refinement (summary.json, merged.ply)");
@@ -286,6 +307,32 @@ int main(int argc, char** argv) {
       }
       printExploreSummary("explore", tactex::runExplore(explore));
       std::cout << "  wrote " << explore.out << "/ (summary.json, trace.jsonl, models/, masks/, overlays/, capture/)\n";
+    } else if (*sweep_cmd) {
+      if (*sweep_run_cmd) {
+        if (!sweep_shard.empty()) {
+          const size_t slash = sweep_shard.find('/');
+          try {
+            if (slash == std::string::npos) throw std::invalid_argument("no slash");
+            sweep_run.shard_index = std::stoi(sweep_shard.substr(0, slash));
+            sweep_run.shard_count = std::stoi(sweep_shard.substr(slash + 1));
+          } catch (const std::exception&) {
+            throw tactex::InputError("sweep run: --shard " + sweep_shard + ": expected I/N");
+          }
+        }
+        sweep_run.self = std::filesystem::read_symlink("/proc/self/exe").string();
+        const tactex::SweepRunSummary s = tactex::runSweep(sweep_run);
+        std::cout << "sweep: " << s.ok << " ok, " << s.failed << " failed, " << s.skipped << " skipped of " << s.trials << " in "
+                  << s.seconds << " s; merge with: tactex sweep merge " << sweep_run.out << "\n";
+        return s.failed > 0 ? 3 : 0;
+      }
+      if (*sweep_merge_cmd) {
+        const tactex::SweepMergeSummary s = tactex::mergeSweep(sweep_merge_dir);
+        std::cout << "merge: " << s.trials << " trial(s): " << s.ok << " ok, " << s.failed << " failed, " << s.missing << " not run; "
+                  << s.result_rows << " result row(s), " << s.step_rows << " step row(s); wrote " << sweep_merge_dir
+                  << "/ (results.csv, steps.csv)\n";
+        return 0;
+      }
+      tactex::runSweepTrial(sweep_trial_spec, sweep_trial_out, sweep_trial_id);
     } else if (*refine_cmd) {
       if (*refine_seed_option) refine.seed = refine_seed;
       printExploreSummary("refine", tactex::runRefine(refine));

@@ -9,7 +9,9 @@ Usage: /usr/bin/python3 tests/schemas/validate_examples.py <source_dir> <path-to
 3. `tactex render` writes a capture whose capture.yaml is valid against
    schemas/tactex-capture-1.schema.json, and hand-made bad capture documents are rejected;
 4. every tests/fixtures/actions/good/*.yaml is valid against schemas/tactex-actions-1.schema.json
-   (and there is at least one), every tests/fixtures/actions/schema_bad/*.yaml is rejected;
+   (and there is at least one), every tests/fixtures/actions/schema_bad/*.yaml is rejected; the
+   same for configs/sweeps/*.yaml and tests/fixtures/sweeps/schema_bad/*.yaml against
+   schemas/sweep.schema.json;
 5. `tactex explore` on tests/fixtures/scenes/good/one_box.yaml writes a summary.json valid against
    schemas/summary.schema.json, and hand-broken copies of it are rejected; `tactex refine` on that
    run's capture writes one valid against the same schema.
@@ -135,6 +137,11 @@ def check_actions(source, results):
     check_examples(source, "tactex-actions-1.schema.json",
                    ["configs/actions/*.yaml", "tests/fixtures/actions/good/*.yaml"],
                    "tests/fixtures/actions/schema_bad/*.yaml", "actions", results)
+
+
+def check_sweeps(source, results):
+    check_examples(source, "sweep.schema.json", ["configs/sweeps/*.yaml"],
+                   "tests/fixtures/sweeps/schema_bad/*.yaml", "sweep", results)
 
 
 def minimal_capture():
@@ -310,6 +317,7 @@ def main(argv):
     check_scenes(source, results)
     check_captures(source, tactex, results)
     check_actions(source, results)
+    check_sweeps(source, results)
     check_summary(source, tactex, results)
     print(f"schemas: {results.passed} passed, {results.failed} failed")
     return 0 if results.failed == 0 else 1
