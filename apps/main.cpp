@@ -321,6 +321,10 @@ int main(int argc, char** argv) {
         }
         sweep_run.self = std::filesystem::read_symlink("/proc/self/exe").string();
         const tactex::SweepRunSummary s = tactex::runSweep(sweep_run);
+        if (s.interrupted) {
+          std::cout << "sweep: interrupted after " << s.ok + s.failed << " trial(s); finished ones are kept, a re-run goes on from there\n";
+          return 130;
+        }
         std::cout << "sweep: " << s.ok << " ok, " << s.failed << " failed, " << s.skipped << " skipped of " << s.trials << " in "
                   << s.seconds << " s; merge with: tactex sweep merge " << sweep_run.out << "\n";
         return s.failed > 0 ? 3 : 0;

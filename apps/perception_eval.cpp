@@ -4,8 +4,8 @@
 
 #include <tactex/models/statistics.hpp>
 #include <tactex/models/error.hpp>
-#include <tactex/models/footprint.hpp>
 #include <tactex/models/preview.hpp>
+#include <tactex/models/scene_generator.hpp>
 #include <tactex/models/scene_io.hpp>
 #include <tactex/perception/scene_perception.hpp>
 #include <tactex/sim/rgbd_sensor.hpp>
@@ -25,52 +25,6 @@ std::string PerceptionEvalOptions::validate() const {
   return "";
 }
 
-namespace {
-
-/// `count` procedural boxes and cylinders placed at random on the default table, at least 3 cm
-/// apart, all in view and within reach (rejection sampling from `rng`).
-Scene randomArrangement(const Scene& base, int count, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> size(0.04, 0.12), height(0.04, 0.20), x(-0.5, 0.5), y(-0.3, 0.3),
-      yaw(-M_PI, M_PI), coin(0.0, 1.0);
-  for (int restart = 0; restart < 100; ++restart) {
-    Scene scene = base;
-    scene.objects.clear();
-    for (int k = 0; k < count; ++k) {
-      bool placed = false;
-      for (int attempt = 0; attempt < 300 && !placed; ++attempt) {  // objects one by one, then restart
-        SceneObject o;
-        o.id = "o" + std::to_string(k);
-        if (coin(rng) < 0.5) {
-          o.shape.type = ShapeSpec::Type::kBox;
-          o.shape.size = Eigen::Vector3d(size(rng), size(rng), height(rng));
-          o.mesh = makeBox(o.shape.size);
-        } else {
-          o.shape.type = ShapeSpec::Type::kCylinder;
-          o.shape.radius = size(rng) / 2;
-          o.shape.height = height(rng);
-          o.mesh = makeCylinder(o.shape.radius, o.shape.height);
-        }
-        o.rest = Pose2{x(rng), y(rng), yaw(rng)};
-        o.T_world_object = fromPose2(o.rest, restingHeight(o.mesh, o.rest.yaw));
-        o.mask_value = static_cast<std::uint16_t>(k + 1);
-        o.color = instanceColor(static_cast<std::uint16_t>(k + 1));
-        const double r = std::hypot(o.rest.x - base.robot.base.x(), o.rest.y - base.robot.base.y());
-        bool ok = r > base.robot.reach_min + 0.06 && r < base.robot.reach_max - 0.06;
-        const Polygon2 mine = footprint(o.mesh, o.T_world_object);
-        for (const SceneObject& other : scene.objects)
-          ok = ok && polygonDistance(mine, footprint(other.mesh, other.T_world_object)) > 0.03;
-        scene.objects.push_back(std::move(o));
-        if (ok && checkScene(scene).empty()) placed = true;
-        else scene.objects.pop_back();
-      }
-      if (!placed) break;
-    }
-    if (static_cast<int>(scene.objects.size()) == count) return scene;
-  }
-  throw InputError("eval-perception: cannot place " + std::to_string(count) + " objects apart on the table");
-}
-
-}  // namespace
 
 int evaluatePerception(const PerceptionEvalOptions& options) {
   if (const std::string problem = options.validate(); !problem.empty()) throw InputError(problem);
@@ -84,7 +38,9 @@ int evaluatePerception(const PerceptionEvalOptions& options) {
     std::vector<double> angles, distances;
     int good = 0;
     for (int a = 0; a < options.arrangements; ++a) {
-      const Scene scene = randomArrangement(base, count, rng);
+      SceneGeneratorSettings arrangement;  // procedural boxes and cylinders, 3 cm apart, within reach
+      arrangement.num_objects = count;
+      const Scene scene = generateScene(base, arrangement, rng());
       sim::RgbdSensorSettings settings;
       settings.seed = rng();
       sim::RgbdSensor sensor(scene, settings);

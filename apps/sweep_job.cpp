@@ -11,6 +11,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -44,6 +45,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+experiments::TrialContext trialContext() {
+  experiments::TrialContext c;
+  c.embedded_scene_yaml = embeddedDefaultScene();
+  if (const char* data = std::getenv("TACTEX_DATA_DIR")) c.data_dir = data;
+  return c;
+}
+
 json trialJson(const experiments::Trial& t) {
   json values = json::object();
   for (const auto& [k, v] : t.values) values[k] = v;
@@ -73,6 +81,9 @@ std::string lastLine(const fs::path& log) {
   return last;
 }
 
+volatile sig_atomic_t g_interrupted = 0;
+void onInterrupt(int) { g_interrupted = 1; }
+
 struct Worker {
   pid_t pid = -1;
   experiments::Trial trial;
@@ -89,7 +100,8 @@ pid_t spawn(const std::string& self, const std::vector<std::string>& args, const
       ::dup2(fd, 2);
       ::close(fd);
     }
-    ::setpgid(0, 0);  // its own group: a timeout kills whatever it started
+    ::setpgid(0, 0);                     // its own group: a timeout kills whatever it started
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // and it dies with the sweep
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(self.c_str()));
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -122,7 +134,7 @@ SweepRunSummary runSweep(const SweepRunOptions& options_in) {
   const auto t0 = Clock::now();
   const experiments::SweepSpec spec = experiments::loadSweep(options.spec);
   const std::vector<experiments::Trial> all = experiments::sweepTrials(spec);
-  for (const experiments::Trial& t : all) experiments::trialInputs(spec, t, embeddedDefaultScene());  // every value fits, before any runs
+  for (const experiments::Trial& t : all) experiments::trialInputs(spec, t, trialContext());  // every value fits, before any runs
 
   const fs::path dir(options.out);
   fs::create_directories(dir / "trials");
@@ -149,6 +161,13 @@ SweepRunSummary runSweep(const SweepRunOptions& options_in) {
   std::cout << "; " << summary.skipped << " already done, " << todo.size() << " to run, " << options.jobs << " at a time\n";
 
   const bool tty = ::isatty(1);
+  // Ctrl-C or a kill: the workers are stopped, finished trials stay (a re-run goes on from there).
+  struct sigaction action {}, old_int {}, old_term {};
+  action.sa_handler = onInterrupt;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, &old_int);
+  ::sigaction(SIGTERM, &action, &old_term);
+  g_interrupted = 0;
   std::vector<Worker> running;
   size_t next = 0;
   const auto t_run = Clock::now();
@@ -189,6 +208,16 @@ SweepRunSummary runSweep(const SweepRunOptions& options_in) {
                          Clock::now()});
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (g_interrupted) {
+      for (const Worker& w : running) ::kill(-w.pid, SIGKILL);
+      for (const Worker& w : running) ::waitpid(w.pid, nullptr, 0);
+      ::sigaction(SIGINT, &old_int, nullptr);
+      ::sigaction(SIGTERM, &old_term, nullptr);
+      summary.interrupted = true;
+      summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (tty) std::cout << "\n";
+      return summary;
+    }
     for (size_t k = 0; k < running.size();) {
       int status = 0;
       const pid_t r = ::waitpid(running[k].pid, &status, WNOHANG);
@@ -205,6 +234,8 @@ SweepRunSummary runSweep(const SweepRunOptions& options_in) {
       running.erase(running.begin() + static_cast<long>(k));
     }
   }
+  ::sigaction(SIGINT, &old_int, nullptr);
+  ::sigaction(SIGTERM, &old_term, nullptr);
   if (tty && !todo.empty()) std::cout << "\n";
   summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return summary;
@@ -216,7 +247,7 @@ void runSweepTrial(const std::string& spec_path, const std::string& out, const s
   const std::vector<experiments::Trial> all = experiments::sweepTrials(spec);
   const auto it = std::find_if(all.begin(), all.end(), [&](const experiments::Trial& t) { return t.id == id; });
   if (it == all.end()) throw InputError(spec_path, "no trial " + id);
-  const experiments::TrialInputs in = experiments::trialInputs(spec, *it, embeddedDefaultScene());
+  const experiments::TrialInputs in = experiments::trialInputs(spec, *it, trialContext());
   const fs::path tdir = fs::path(out) / "trials" / id;
   ExploreOptions options;
   options.out = (tdir / "run").string();

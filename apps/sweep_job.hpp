@@ -27,12 +27,13 @@ struct SweepRunSummary {
   int trials = 0;         // in this shard
   int skipped = 0;        // already done (a re-run)
   int ok = 0, failed = 0;
+  bool interrupted = false;  // SIGINT / SIGTERM: the workers were stopped, finished trials kept
   double seconds = 0.0;
 };
 
 /// Checks every trial's inputs first (InputError, nothing run), then runs the shard's trials not
 /// yet done, `jobs` at a time, printing progress. A failed or timed-out trial is recorded and the
-/// sweep goes on.
+/// sweep goes on. On SIGINT / SIGTERM the workers are killed and it returns (interrupted).
 SweepRunSummary runSweep(const SweepRunOptions& options);
 
 /// One trial in this process (what a worker runs): its explore run into D/trials/ID/run, then

@@ -1,10 +1,12 @@
 #include <tactex/experiments/sweep.hpp>
 
 #include <tactex/models/error.hpp>
+#include <tactex/models/scene_generator.hpp>
 #include <tactex/models/scene_io.hpp>
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -61,6 +63,52 @@ std::vector<std::string> split(const std::string& dotted) {
   return out;
 }
 
+/// base.generator (with the trial's values) as generator settings, strictly.
+SceneGeneratorSettings readGenerator(const YAML::Node& node, const std::string& context, const std::string& data_dir) {
+  SceneGeneratorSettings g;
+  g.procedural = false;
+  bool objects_given = false;
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    const YAML::Node& v = item.second;
+    const auto number = [&]() {
+      try {
+        return v.as<double>();
+      } catch (const YAML::Exception&) {
+        fail(context, v, "generator." + key, "expected a number");
+      }
+    };
+    if (key == "num_objects") {
+      const double n = number();
+      if (n != std::floor(n)) fail(context, v, "generator.num_objects", "expected an integer");
+      g.num_objects = static_cast<int>(n);
+    } else if (key == "objects_from") {
+      if (!v.IsSequence() || v.size() == 0) fail(context, v, "generator.objects_from", "expected a list of procedural / ycb");
+      objects_given = true;
+      for (const auto& o : v) {
+        const std::string from = o.IsScalar() ? o.Scalar() : "";
+        if (from == "procedural") g.procedural = true;
+        else if (from == "ycb") {
+          if (data_dir.empty()) fail(context, o, "generator.objects_from", "ycb needs TACTEX_DATA_DIR (objects/ycb)");
+          g.ycb_folder = (fs::path(data_dir) / "objects" / "ycb").string();
+        } else {
+          fail(context, o, "generator.objects_from", "unknown source '" + from + "' (procedural, ycb)");
+        }
+      }
+    } else if (key == "min_size") g.min_size = number();
+    else if (key == "max_size") g.max_size = number();
+    else if (key == "min_height") g.min_height = number();
+    else if (key == "max_height") g.max_height = number();
+    else if (key == "min_gap") g.min_gap = number();
+    else if (key == "reach_margin") g.reach_margin = number();
+    else fail(context, v, "generator." + key,
+              "unknown key (num_objects, objects_from, min_size, max_size, min_height, max_height, min_gap, reach_margin)");
+  }
+  if (!objects_given) g.procedural = true;
+  if (const std::string p = g.validate(); !p.empty()) throw InputError(context, "generator: " + p);
+  return g;
+}
+
 }  // namespace
 
 SweepSpec parseSweep(const std::string& yaml_text, const std::string& name, const std::string& base_dir) {
@@ -82,12 +130,18 @@ SweepSpec parseSweep(const std::string& yaml_text, const std::string& name, cons
       for (const auto& b : v) {
         const std::string k = b.first.as<std::string>();
         const YAML::Node& bv = b.second;
+        if (k == "generator") {
+          if (!bv.IsMap()) fail(name, bv, "base.generator", "expected a map (num_objects, objects_from, ...)");
+          YAML::Emitter e;
+          e << bv;
+          spec.generator = e.c_str();
+          continue;
+        }
         if (!bv.IsScalar() || bv.Scalar().empty()) fail(name, bv, "base." + k, "expected a name");
         if (k == "scene") spec.scene = path(bv.Scalar());
         else if (k == "config") spec.config = path(bv.Scalar());
         else if (k == "command") spec.command = bv.Scalar();
-        else if (k == "generator") fail(name, bv, "base.generator", "the scene generator is not available yet (experiment-runner issue)");
-        else fail(name, bv, "base." + k, "unknown key (scene, config, command)");
+        else fail(name, bv, "base." + k, "unknown key (scene, config, command, generator)");
       }
     } else if (key == "parameters") {
       if (!v.IsMap()) fail(name, v, "parameters", "expected a map of dotted keys to lists of values");
@@ -95,8 +149,8 @@ SweepSpec parseSweep(const std::string& yaml_text, const std::string& name, cons
         SweepParameter parameter;
         parameter.key = p.first.as<std::string>();
         const std::string file = parameter.key.substr(0, parameter.key.find('.'));
-        if ((file != "config" && file != "scene") || parameter.key.find('.') == std::string::npos)
-          fail(name, p.second, "parameters." + parameter.key, "a parameter must start with config. or scene.");
+        if ((file != "config" && file != "scene" && file != "generator") || parameter.key.find('.') == std::string::npos)
+          fail(name, p.second, "parameters." + parameter.key, "a parameter must start with config., scene. or generator.");
         if (!p.second.IsSequence() || p.second.size() == 0)
           fail(name, p.second, "parameters." + parameter.key, "expected a non-empty list of values");
         for (const auto& value : p.second) {
@@ -133,8 +187,11 @@ SweepSpec parseSweep(const std::string& yaml_text, const std::string& name, cons
                                    " values, " + spec.parameters.front().key + " has " +
                                    std::to_string(spec.parameters.front().values.size()) + ")");
   std::set<std::string> seen;
-  for (const SweepParameter& p : spec.parameters)
+  for (const SweepParameter& p : spec.parameters) {
     if (!seen.insert(p.key).second) throw InputError(name, "parameters." + p.key + ": given twice");
+    if (p.key.rfind("generator.", 0) == 0 && spec.generator.empty())
+      throw InputError(name, "parameters." + p.key + ": the sweep has no base.generator");
+  }
   return spec;
 }
 
@@ -184,31 +241,34 @@ std::vector<Trial> shardTrials(const std::vector<Trial>& trials, int index, int 
   return out;
 }
 
-TrialInputs trialInputs(const SweepSpec& spec, const Trial& trial, const std::string& embedded_scene_yaml) {
-  YAML::Node scene = YAML::Load(spec.scene.empty() ? embedded_scene_yaml : readFile(spec.scene, "scene file"));
+TrialInputs trialInputs(const SweepSpec& spec, const Trial& trial, const TrialContext& context) {
+  YAML::Node scene = YAML::Load(spec.scene.empty() ? context.embedded_scene_yaml : readFile(spec.scene, "scene file"));
   YAML::Node config = spec.config.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(readFile(spec.config, "configuration"));
   if (config.IsNull()) config = YAML::Node(YAML::NodeType::Map);
+  YAML::Node generator = spec.generator.empty() ? YAML::Node() : YAML::Load(spec.generator);
   for (const auto& [key, value] : trial.values) {
     std::vector<std::string> path = split(key);
     const std::string file = path.front();
     path.erase(path.begin());
     try {
-      setPath(file == "scene" ? scene : config, path, value);
+      setPath(file == "scene" ? scene : file == "config" ? config : generator, path, value);
     } catch (const YAML::Exception& e) {
       throw InputError(spec.source, "parameters." + key + ": cannot set " + value + " (" + e.msg + ")");
     }
   }
   TrialInputs in;
-  const std::string context = spec.source + " (trial " + trial.key + ")";
+  const std::string where = spec.source + " (trial " + trial.key + ")";
   const std::string scene_dir = spec.scene.empty() ? "." : fs::path(spec.scene).parent_path().string();
   in.scene_name = (spec.scene.empty() ? std::string("tabletop.yaml (embedded)") : spec.scene) + " [" + trial.key + "]";
   YAML::Emitter scene_text, config_text;
   scene_text << scene;
   config_text << config;
-  in.scene = parseScene(scene_text.c_str(), context, scene_dir);
-  in.settings = parseExploreSettings(config_text.c_str(), context);
+  in.scene = parseScene(scene_text.c_str(), where, scene_dir);
+  if (generator.IsDefined() && !generator.IsNull())
+    in.scene = generateScene(in.scene, readGenerator(generator, where, context.data_dir), trial.seed);
+  in.settings = parseExploreSettings(config_text.c_str(), where);
   in.settings.seed = trial.seed;
-  if (const std::string p = in.settings.validate(); !p.empty()) throw InputError(context, p);
+  if (const std::string p = in.settings.validate(); !p.empty()) throw InputError(where, p);
   return in;
 }
 

@@ -85,6 +85,16 @@ double restingHeight(const SceneObject& object, double yaw) {
   return height;
 }
 
+void restAtSpot(SceneObject& object, const Pose2& spot) {
+  object.rest = spot;
+  const Aabb box = bounds(object.mesh);
+  const Eigen::Vector2d offset = Eigen::Rotation2Dd(spot.yaw) * (0.5 * (box.min + box.max)).head<2>();
+  Pose2 pose = spot;
+  pose.x -= offset.x();
+  pose.y -= offset.y();
+  object.T_world_object = fromPose2(pose, restingHeight(object, pose.yaw));
+}
+
 Eigen::Vector3d objectCentroid(const SceneObject& object) { return centroid(object.mesh); }
 
 std::string checkScene(const Scene& scene) {

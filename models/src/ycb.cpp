@@ -58,14 +58,7 @@ SceneObject loadYcbObject(const std::string& ycb_folder, const std::string& name
   if (const auto friction = urdfValue(urdf.str(), "lateral_friction"); friction && *friction > 0.0)
     object.friction = *friction;
 
-  // Centre the mesh's bounding box on the spot, whatever the mesh's own origin.
-  object.rest = spot;
-  const Aabb box = bounds(object.mesh);
-  const Eigen::Vector2d offset = Eigen::Rotation2Dd(spot.yaw) * (0.5 * (box.min + box.max)).head<2>();
-  Pose2 pose = spot;
-  pose.x -= offset.x();
-  pose.y -= offset.y();
-  object.T_world_object = fromPose2(pose, restingHeight(object, pose.yaw));
+  restAtSpot(object, spot);  // the mesh's bounding box centred on the spot
   return object;
 }
 

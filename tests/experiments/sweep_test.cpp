@@ -78,7 +78,8 @@ TEST(Sweep, BadSweepsAreOneLineErrors) {
   EXPECT_NE(errorOf("base: {}\nrepetition: 2\n").find("sweep.yaml:2: repetition: unknown key"), std::string::npos)
       << errorOf("base: {}\nrepetition: 2\n");
   EXPECT_NE(errorOf("parameters: {config.planner.xi1: []}\n").find("expected a non-empty list"), std::string::npos);
-  EXPECT_NE(errorOf("parameters: {planner.xi1: [1]}\n").find("must start with config. or scene."), std::string::npos);
+  EXPECT_NE(errorOf("parameters: {planner.xi1: [1]}\n").find("must start with config., scene. or generator."), std::string::npos);
+  EXPECT_NE(errorOf("parameters: {generator.num_objects: [1]}\n").find("the sweep has no base.generator"), std::string::npos);
   EXPECT_NE(errorOf("base: {command: rocks}\n").find("cannot be swept yet"), std::string::npos);
   EXPECT_NE(errorOf("repetitions: 0\n").find("repetitions: expected an integer >= 1"), std::string::npos);
   EXPECT_NE(errorOf("parameters: [1,\n").find("malformed YAML"), std::string::npos);
@@ -88,7 +89,7 @@ TEST(Sweep, BadSweepsAreOneLineErrors) {
 TEST(Sweep, ATrialRunsTheBaseFilesWithItsValuesAndItsSeed) {
   const SweepSpec s = sweep("parameters:\n  config.planner.xi1: [0.75]\n  scene.sensor.noise: [none]\n  config.explore.max_pushes: [3]\nseed: 2\n");
   const Trial t = sweepTrials(s).front();
-  const TrialInputs in = trialInputs(s, t, "");
+  const TrialInputs in = trialInputs(s, t, {});
   EXPECT_DOUBLE_EQ(in.settings.planning.planner.xi1, 0.75);
   EXPECT_EQ(in.settings.explore.max_pushes, 3);
   EXPECT_EQ(in.settings.seed, t.seed);
@@ -96,9 +97,28 @@ TEST(Sweep, ATrialRunsTheBaseFilesWithItsValuesAndItsSeed) {
   EXPECT_EQ(in.scene.objects.size(), 1u);
   // A value the strict readers reject names the trial and the key.
   const SweepSpec bad = sweep("parameters: {config.planner.bogus: [1]}\n");
-  const std::string e = test::inputError([&] { trialInputs(bad, sweepTrials(bad).front(), ""); });
+  const std::string e = test::inputError([&] { trialInputs(bad, sweepTrials(bad).front(), {}); });
   EXPECT_NE(e.find("planner.bogus: unknown key"), std::string::npos) << e;
   EXPECT_NE(e.find("trial config.planner.bogus=1 rep=0"), std::string::npos) << e;
+}
+
+TEST(Sweep, AGeneratorDrawsEachTrialsObjectsFromItsSeed) {
+  const SweepSpec s = parseSweep("base: {scene: " + kScene + ", generator: {objects_from: [procedural], min_gap: 0.04}}\n"
+                                 "parameters: {generator.num_objects: [0, 3]}\nrepetitions: 2\nseed: 9\n",
+                                 "sweep.yaml", TACTEX_SOURCE_DIR);
+  const std::vector<Trial> t = sweepTrials(s);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_TRUE(trialInputs(s, t[0], {}).scene.objects.empty());
+  const Scene a = trialInputs(s, t[2], {}).scene, a2 = trialInputs(s, t[2], {}).scene, b = trialInputs(s, t[3], {}).scene;
+  ASSERT_EQ(a.objects.size(), 3u);
+  ASSERT_EQ(b.objects.size(), 3u);
+  EXPECT_TRUE(a.objects[0].T_world_object.isApprox(a2.objects[0].T_world_object)) << "the same trial, the same scene";
+  EXPECT_FALSE(a.objects[0].T_world_object.isApprox(b.objects[0].T_world_object)) << "another repetition, another scene";
+  const SweepSpec bad = parseSweep("base: {scene: " + kScene + ", generator: {objects_from: [ycb]}}\n", "sweep.yaml", TACTEX_SOURCE_DIR);
+  EXPECT_NE(test::inputError([&] { trialInputs(bad, sweepTrials(bad).front(), {}); }).find("ycb needs TACTEX_DATA_DIR"), std::string::npos);
+  const SweepSpec unknown = parseSweep("base: {scene: " + kScene + ", generator: {count: 3}}\n", "sweep.yaml", TACTEX_SOURCE_DIR);
+  EXPECT_NE(test::inputError([&] { trialInputs(unknown, sweepTrials(unknown).front(), {}); }).find("generator.count: unknown key"),
+            std::string::npos);
 }
 
 TEST(Sweep, TheShippedSweepsReadAndEveryTrialFits) {
@@ -108,7 +128,7 @@ TEST(Sweep, TheShippedSweepsReadAndEveryTrialFits) {
     const SweepSpec s = loadSweep(f);
     const std::vector<Trial> trials = sweepTrials(s);
     EXPECT_FALSE(trials.empty()) << f;
-    EXPECT_NO_THROW(trialInputs(s, trials.back(), "")) << f;
+    EXPECT_NO_THROW(trialInputs(s, trials.back(), {})) << f;
   }
 }
 

@@ -5,11 +5,14 @@
 //
 //   base:
 //     scene: ../scenes/tabletop.yaml    # paths relative to the sweep file; left out: the embedded scene
+//     generator: {num_objects: 4, objects_from: [procedural, ycb]}   # optional: random objects on
+//                                       # the scene's table (models/scene_generator.hpp), seeded per trial
 //     config: ../explore/default.yaml   # left out: the built-in defaults
 //     command: explore
 //   parameters:                         # dotted keys; the first word says which file they change
 //     config.planner.theta_star_deg: [15, 30, 45]
 //     scene.sensor.noise: [none, kinect]
+//     generator.num_objects: [0, 2, 4]  # with base.generator
 //   mode: grid                          # or list: the i-th values of every parameter together
 //   repetitions: 3
 //   seed: 1
@@ -37,6 +40,8 @@ struct SweepSpec {
   std::string scene;           // absolute path; "" = the embedded default scene
   std::string config;          // absolute path; "" = the built-in defaults
   std::string command = "explore";
+  std::string generator;       // base.generator as YAML ("" none): keys of SceneGeneratorSettings,
+                               // objects_from: [procedural, ycb] (ycb: TACTEX_DATA_DIR/objects/ycb)
   std::vector<SweepParameter> parameters;  // in file order
   enum class Mode { kGrid, kList } mode = Mode::kGrid;
   int repetitions = 1;
@@ -65,15 +70,21 @@ std::vector<Trial> sweepTrials(const SweepSpec& spec);
 /// cover it exactly once. Throws std::invalid_argument unless 0 <= index < count.
 std::vector<Trial> shardTrials(const std::vector<Trial>& trials, int index, int count);
 
-/// What one trial runs: the base scene (`embedded_scene_yaml` when the sweep names none) and
-/// configuration with the trial's values set, its seed in the configuration. Throws InputError
-/// naming the sweep, the trial and the problem when a value does not fit (unknown key, wrong type:
-/// the strict scene and configuration readers decide).
+/// What trials need from outside the sweep file.
+struct TrialContext {
+  std::string embedded_scene_yaml;  // the scene when the sweep names none
+  std::string data_dir;             // TACTEX_DATA_DIR, for a generator drawing YCB objects
+};
+
+/// What one trial runs: the base scene and configuration with the trial's values set (and, with a
+/// generator, the scene's objects drawn from the trial's seed), its seed in the configuration.
+/// Throws InputError naming the sweep, the trial and the problem when a value does not fit
+/// (unknown key, wrong type: the strict scene, configuration and generator readers decide).
 struct TrialInputs {
   Scene scene;
   std::string scene_name;
   ExploreSettings settings;
 };
-TrialInputs trialInputs(const SweepSpec& spec, const Trial& trial, const std::string& embedded_scene_yaml);
+TrialInputs trialInputs(const SweepSpec& spec, const Trial& trial, const TrialContext& context);
 
 }  // namespace tactex::experiments

@@ -91,6 +91,10 @@ double restingHeight(const TriangleMesh& mesh, double yaw);
 /// collision pieces by millimetres).
 double restingHeight(const SceneObject& object, double yaw);
 
+/// Rests `object` on the table with its mesh's bounding box centred on `spot` (yaw as given),
+/// whatever the mesh's own origin: sets rest and T_world_object.
+void restAtSpot(SceneObject& object, const Pose2& spot);
+
 /// Object-frame centroid of the object's mesh (the point pose errors are measured at).
 Eigen::Vector3d objectCentroid(const SceneObject& object);
 
