@@ -265,6 +265,15 @@ int main(int argc, char** argv) {
   std::string sweep_merge_dir;
   auto* sweep_merge_cmd = sweep_cmd->add_subcommand("merge", "Merge a sweep folder's trials into results.csv and steps.csv");
   sweep_merge_cmd->add_option("folder", sweep_merge_dir, "Sweep folder")->required();
+  tactex::SweepSubmitOptions sweep_submit;
+  auto* sweep_submit_cmd = sweep_cmd->add_subcommand("submit", "Submit a sweep as a Slurm array job (one shard per task; shared --out)");
+  sweep_submit_cmd->add_option("spec", sweep_submit.spec, "Sweep file")->required();
+  sweep_submit_cmd->add_option("--out", sweep_submit.out, "Sweep folder on a file system the nodes share")->required();
+  sweep_submit_cmd->add_option("--tasks", sweep_submit.tasks, "Array tasks (shards)")->capture_default_str();
+  sweep_submit_cmd->add_option("--cpus-per-task", sweep_submit.cpus_per_task, "Workers per task")->capture_default_str();
+  sweep_submit_cmd->add_option("--partition", sweep_submit.partition, "Slurm partition (default: the cluster's)");
+  sweep_submit_cmd->add_option("--time", sweep_submit.time_limit, "Slurm time limit per task (sbatch --time)");
+  sweep_submit_cmd->add_flag("--wait", sweep_submit.wait, "Return when the array job has finished (sbatch --wait)");
   std::string sweep_trial_spec, sweep_trial_out, sweep_trial_id;
   auto* sweep_trial_cmd = sweep_cmd->add_subcommand("trial", "One trial in this process (what a worker runs)");
   sweep_trial_cmd->group("");  // internal
@@ -328,6 +337,14 @@ int main(int argc, char** argv) {
         std::cout << "sweep: " << s.ok << " ok, " << s.failed << " failed, " << s.skipped << " skipped of " << s.trials << " in "
                   << s.seconds << " s; merge with: tactex sweep merge " << sweep_run.out << "\n";
         return s.failed > 0 ? 3 : 0;
+      }
+      if (*sweep_submit_cmd) {
+        sweep_submit.self = std::filesystem::read_symlink("/proc/self/exe").string();
+        const std::string job = tactex::submitSweep(sweep_submit);
+        std::cout << "sweep submit: job " << job << ", " << sweep_submit.tasks << " array task(s)"
+                  << (sweep_submit.wait ? ", finished" : "") << "; logs in " << sweep_submit.out
+                  << "/slurm/; merge with: tactex sweep merge " << sweep_submit.out << "\n";
+        return 0;
       }
       if (*sweep_merge_cmd) {
         const tactex::SweepMergeSummary s = tactex::mergeSweep(sweep_merge_dir);

@@ -45,6 +45,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+}  // namespace
+
+const std::string& embeddedSweepSbatch();  // experiments/slurm/sweep.sbatch (embedded by CMake)
+
+namespace {
+
 experiments::TrialContext trialContext() {
   experiments::TrialContext c;
   c.embedded_scene_yaml = embeddedDefaultScene();
@@ -320,6 +326,72 @@ size_t writeCsv(const fs::path& path, const std::vector<std::string>& first, con
 }
 
 }  // namespace
+
+std::string SweepSubmitOptions::validate() const {
+  if (spec.empty()) return "a sweep file is needed";
+  if (out.empty()) return "--out is required";
+  if (tasks < 1) return "--tasks must be at least 1";
+  if (cpus_per_task < 1) return "--cpus-per-task must be at least 1";
+  if (self.empty()) return "the tactex executable is unknown";
+  return "";
+}
+
+std::string submitSweep(const SweepSubmitOptions& options) {
+  if (const std::string p = options.validate(); !p.empty()) throw InputError("sweep submit: " + p);
+  const experiments::SweepSpec spec = experiments::loadSweep(options.spec);
+  const std::vector<experiments::Trial> all = experiments::sweepTrials(spec);
+  for (const experiments::Trial& t : all) experiments::trialInputs(spec, t, trialContext());
+  const fs::path out = fs::absolute(options.out).lexically_normal();
+  const fs::path slurm = out / "slurm";
+  fs::create_directories(slurm);
+  const fs::path script = slurm / "sweep.sbatch";
+  writeFileAtomically(script.string(), [&](std::ostream& o) { o << embeddedSweepSbatch(); }, false);
+  fs::permissions(script, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
+  // Arguments without a shell: the paths may hold anything but commas (sbatch's --export list).
+  const std::string spec_path = fs::absolute(options.spec).lexically_normal().string();
+  for (const std::string& p : {options.self, spec_path, out.string()})
+    if (p.find(',') != std::string::npos) throw InputError(p, "sweep submit: a path with a comma cannot be exported to sbatch");
+  std::vector<std::string> args = {"--parsable", "--array=0-" + std::to_string(options.tasks - 1),
+                                   "--cpus-per-task=" + std::to_string(options.cpus_per_task),
+                                   "--output=" + (slurm / "%A_%a.out").string(),
+                                   "--export=ALL,TACTEX=" + options.self + ",SWEEP=" + spec_path + ",OUT=" + out.string()};
+  if (!options.partition.empty()) args.push_back("--partition=" + options.partition);
+  if (!options.time_limit.empty()) args.push_back("--time=" + options.time_limit);
+  if (options.wait) args.push_back("--wait");
+  args.push_back(script.string());
+  int pipe_fds[2];
+  if (::pipe(pipe_fds) != 0) throw std::runtime_error("sweep submit: pipe failed");
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("sweep submit: fork failed");
+  if (pid == 0) {
+    ::dup2(pipe_fds[1], 1);
+    ::dup2(pipe_fds[1], 2);
+    ::close(pipe_fds[0]);
+    ::close(pipe_fds[1]);
+    std::vector<char*> argv = {const_cast<char*>("sbatch")};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execvp("sbatch", argv.data());
+    std::perror("sbatch");
+    ::_exit(127);
+  }
+  ::close(pipe_fds[1]);
+  std::string printed;
+  char buffer[512];
+  for (ssize_t n; (n = ::read(pipe_fds[0], buffer, sizeof buffer)) > 0;) printed.append(buffer, static_cast<size_t>(n));
+  ::close(pipe_fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  while (!printed.empty() && (printed.back() == '\n' || printed.back() == ' ')) printed.pop_back();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) == 127)
+    throw InputError("sweep submit: sbatch not found (is Slurm installed and SLURM_CONF set?)");
+  if (WEXITSTATUS(status) != 0) {
+    const std::string last = printed.substr(printed.find_last_of('\n') == std::string::npos ? 0 : printed.find_last_of('\n') + 1);
+    throw InputError("sweep submit: sbatch failed: " + last);
+  }
+  const std::string first_line = printed.substr(0, printed.find('\n'));
+  return first_line.substr(0, first_line.find(';'));  // --parsable: "jobid[;cluster]"
+}
 
 SweepMergeSummary mergeSweep(const std::string& out) {
   const fs::path dir(out);

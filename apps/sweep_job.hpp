@@ -40,6 +40,23 @@ SweepRunSummary runSweep(const SweepRunOptions& options);
 /// D/trials/ID/trial.json.
 void runSweepTrial(const std::string& spec, const std::string& out, const std::string& id);
 
+struct SweepSubmitOptions {
+  std::string spec;        // the sweep file
+  std::string out;         // the sweep folder, on a file system the nodes share
+  int tasks = 1;           // array tasks (shards)
+  int cpus_per_task = 1;   // each task runs this many workers
+  std::string partition;   // "" the cluster's default
+  std::string time_limit;  // sbatch --time ("" none)
+  bool wait = false;       // sbatch --wait: return when the array has finished
+  std::string self;        // this executable
+  std::string validate() const;
+};
+
+/// Checks the sweep, writes OUT/slurm/sweep.sbatch (experiments/slurm/sweep.sbatch) and submits it
+/// as an array of `tasks` shards with sbatch; returns the job id. Throws InputError when sbatch is
+/// missing or refuses the job (its message), or on a bad sweep.
+std::string submitSweep(const SweepSubmitOptions& options);
+
 struct SweepMergeSummary {
   int trials = 0, ok = 0, failed = 0, missing = 0;
   size_t result_rows = 0, step_rows = 0;

@@ -9,12 +9,13 @@ target_compile_definitions(tactex_test_fixtures PUBLIC
 tactex_warnings(tactex_test_fixtures)
 
 # One test program per module and label: <module>/*_test.cpp are "unit", *_data_test.cpp need
-# TACTEX_DATA_DIR ("data"), *_slow_test.cpp take long ("slow").
+# TACTEX_DATA_DIR ("data"), *_slow_test.cpp take long ("slow"), *_slurm_test.cpp start a local Slurm
+# ("slurm").
 function(tactex_module_tests module)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   file(GLOB all CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   set(unit ${all})
-  foreach(label data slow)
+  foreach(label data slow slurm)
     file(GLOB labelled CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_${label}_test.cpp)
     if(labelled)
       list(REMOVE_ITEM unit ${labelled})
@@ -45,7 +46,7 @@ target_link_libraries(tactex_apps_tests PRIVATE nlohmann_json::nlohmann_json)
 # The refinement's residuals are internal to solvers (solvers/src): their Jacobian test sees them there.
 target_include_directories(tactex_solvers_tests PRIVATE ${PROJECT_SOURCE_DIR}/solvers/src)
 target_link_libraries(tactex_solvers_tests PRIVATE Ceres::ceres)
-foreach(target tactex_apps_tests tactex_apps_data_tests tactex_perception_data_tests)
+foreach(target tactex_apps_tests tactex_apps_data_tests tactex_apps_slurm_tests tactex_perception_data_tests)
   target_compile_definitions(${target} PRIVATE TACTEX_BINARY="$<TARGET_FILE:tactex>")
   add_dependencies(${target} tactex)
 endforeach()
