@@ -5,6 +5,7 @@
 #include "import_job.hpp"
 #include "inspect_job.hpp"
 #include "plan_job.hpp"
+#include "experiment_job.hpp"
 #include "refine_job.hpp"
 #include "sweep_job.hpp"
 #include "refine_scans_job.hpp"
@@ -281,6 +282,17 @@ int main(int argc, char** argv) {
   sweep_trial_cmd->add_option("--out", sweep_trial_out, "Sweep folder")->required();
   sweep_trial_cmd->add_option("--id", sweep_trial_id, "Trial id")->required();
 
+  tactex::ExperimentOptions experiment;
+  experiment.presets = TACTEX_PRESETS_DIR;
+  bool experiment_list = false;
+  auto* experiment_cmd = app.add_subcommand("experiment", "Run one of the thesis's experiments (a preset sweep) and print its table beside the thesis");
+  experiment_cmd->add_option("name", experiment.name, "Preset (configs/experiments/NAME.yaml) or a preset file");
+  experiment_cmd->add_option("--out", experiment.out, "Experiment folder");
+  experiment_cmd->add_flag("--small", experiment.small, "The preset's small sweep (minutes, for a check)");
+  experiment_cmd->add_option("--jobs", experiment.jobs, "Worker processes at once")->capture_default_str();
+  experiment_cmd->add_option("--presets", experiment.presets, "Folder of presets")->capture_default_str();
+  experiment_cmd->add_flag("--list", experiment_list, "List the presets and exit");
+
   tactex::RefineScansOptions refine_scans;
   auto* refine_scans_cmd = app.add_subcommand(
       "refine-scans", "Register a folder of range scans with no initial guess: FPFH + RANSAC, pairwise ICP, joint Ceres refinement (summary.json, merged.ply)");
@@ -354,6 +366,13 @@ int main(int argc, char** argv) {
         return 0;
       }
       tactex::runSweepTrial(sweep_trial_spec, sweep_trial_out, sweep_trial_id);
+    } else if (*experiment_cmd) {
+      if (experiment_list) {
+        for (const std::string& n : tactex::experimentNames(experiment.presets)) std::cout << n << "\n";
+        return 0;
+      }
+      experiment.self = std::filesystem::read_symlink("/proc/self/exe").string();
+      return tactex::runExperiment(experiment);
     } else if (*refine_cmd) {
       if (*refine_seed_option) refine.seed = refine_seed;
       printExploreSummary("refine", tactex::runRefine(refine));

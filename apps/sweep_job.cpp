@@ -423,8 +423,9 @@ SweepMergeSummary mergeSweep(const std::string& out) {
     }
     ++summary.ok;
     json scalars = *run;
-    for (const char* k : {"objects", "config", "warnings", "unreachable_candidates", "unmatched_true_objects"}) scalars.erase(k);
+    for (const char* k : {"objects", "config", "warnings", "unreachable_candidates", "unmatched_true_objects", "status"}) scalars.erase(k);
     std::map<std::string, json> run_row = base;
+    run_row["run_status"] = run->value("status", "");  // the exploration's own (ok, no_plane, no_candidates)
     flatten(scalars, "", run_row);
     if ((*run)["objects"].empty()) rows.push_back(run_row);
     for (const json& o : (*run)["objects"]) {
@@ -435,8 +436,9 @@ SweepMergeSummary mergeSweep(const std::string& out) {
       for (const json& st : o.value("steps", json::array())) {
         std::map<std::string, json> srow = base;
         srow["objects.id"] = o["id"];
+        if (o.contains("true_id")) srow["objects.true_id"] = o["true_id"];
         srow["step"] = k++;
-        flatten(st, "", srow);
+        flatten(st, "step.", srow);
         step_rows.push_back(srow);
       }
     }

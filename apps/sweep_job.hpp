@@ -62,8 +62,9 @@ struct SweepMergeSummary {
   size_t result_rows = 0, step_rows = 0;
 };
 
-/// results.csv (one row per trial and object: parameters, seed, status, the run's scalars, the
-/// object's scalars with dotted names) and steps.csv (one row per trial, object and step). Columns
+/// results.csv (one row per trial and object: parameters, seed, status (the trial's: ok / failed /
+/// missing), run_status (the exploration's), the run's scalars, the object's scalars with dotted
+/// names) and steps.csv (one row per trial, object and step; the step's scalars as step.*). Columns
 /// ending in _s are timings; everything else is deterministic. Written atomically.
 SweepMergeSummary mergeSweep(const std::string& out);
 

@@ -43,6 +43,7 @@ tactex_module_tests(planning LIBS tactex::planning)
 tactex_module_tests(experiments LIBS tactex::experiments)
 tactex_module_tests(apps LIBS tactex::models)
 target_link_libraries(tactex_apps_tests PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(tactex_experiments_tests PRIVATE yaml-cpp)  # reads the experiment presets
 # The refinement's residuals are internal to solvers (solvers/src): their Jacobian test sees them there.
 target_include_directories(tactex_solvers_tests PRIVATE ${PROJECT_SOURCE_DIR}/solvers/src)
 target_link_libraries(tactex_solvers_tests PRIVATE Ceres::ceres)

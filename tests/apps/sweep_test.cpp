@@ -91,7 +91,7 @@ TEST(Sweep, TrialsRunInWorkersAndMergeIntoTables) {
   }
   const Table steps = readCsv(dir / "two" / "steps.csv");
   EXPECT_GE(steps.rows.size(), 4u);
-  EXPECT_FALSE(steps.rows.front().at("action").empty());
+  EXPECT_FALSE(steps.rows.front().at("step.action").empty());
 
   // A re-run skips what is done.
   run = tactex("sweep run " + spec.string() + " --out " + (dir / "two").string() + " --jobs 2");

@@ -7,6 +7,7 @@
 #include <tactex_test/fixtures.hpp>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <map>
 #include <set>
@@ -129,6 +130,31 @@ TEST(Sweep, TheShippedSweepsReadAndEveryTrialFits) {
     const std::vector<Trial> trials = sweepTrials(s);
     EXPECT_FALSE(trials.empty()) << f;
     EXPECT_NO_THROW(trialInputs(s, trials.back(), {})) << f;
+  }
+}
+
+TEST(Sweep, TheExperimentPresetsSweepsReadFullAndSmall) {
+  // configs/experiments/NAME.yaml: `sweep`, and `small` replacing some of its keys (tactex experiment).
+  const std::string folder = test::sourcePath("configs/experiments");
+  const std::vector<std::string> presets = test::yamlFiles(folder);
+  ASSERT_GE(presets.size(), 5u);
+  for (const std::string& f : presets) {
+    const YAML::Node doc = YAML::LoadFile(f);
+    ASSERT_TRUE(doc["sweep"] && doc["table"]) << f;
+    for (const bool small : {false, true}) {
+      YAML::Node sweep = YAML::Clone(doc["sweep"]);
+      if (small && doc["small"])
+        for (const auto& item : doc["small"]) sweep[item.first.as<std::string>()] = item.second;
+      YAML::Emitter e;
+      e << sweep;
+      const SweepSpec spec = parseSweep(e.c_str(), f, folder);
+      const std::vector<Trial> trials = sweepTrials(spec);
+      EXPECT_FALSE(trials.empty()) << f;
+      EXPECT_NO_THROW(trialInputs(spec, trials.back(), {})) << f << (small ? " (small)" : "");
+      if (small) {
+        EXPECT_LE(trials.size(), 8u) << f << ": --small is for a quick check";
+      }
+    }
   }
 }
 
