@@ -57,3 +57,9 @@ add_test(NAME schemas.validate_examples
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/schemas/validate_examples.py
                  ${PROJECT_SOURCE_DIR} $<TARGET_FILE:tactex>)
 set_tests_properties(schemas.validate_examples PROPERTIES LABELS "unit")
+
+# The figure notebooks run headless (Debian's nbclient, ipykernel, matplotlib) on a tiny experiment.
+add_test(NAME notebooks.table_plane_figure
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/notebooks/figure_notebook_test.py
+                 ${PROJECT_SOURCE_DIR} $<TARGET_FILE:tactex>)
+set_tests_properties(notebooks.table_plane_figure PROPERTIES LABELS "unit")
