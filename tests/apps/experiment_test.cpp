@@ -2,6 +2,7 @@
 // table (count, mean, std, median per group and metric) with the thesis's figures printed beside;
 // a re-run reuses finished trials; unknown presets and bad presets are one-line errors.
 
+#include "csv_table.hpp"
 #include "run_tactex.hpp"
 
 #include <tactex_test/fixtures.hpp>
@@ -10,25 +11,12 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <vector>
 
 namespace fs = std::filesystem;
 
 namespace tactex {
 namespace {
-
-std::vector<std::vector<std::string>> readCsv(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::stringstream s(line);
-    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 TEST(Experiment, ThePresetsAreListed) {
   const CommandResult run = tactex("experiment --list");
@@ -49,16 +37,18 @@ TEST(Experiment, APresetRunsItsSweepAndWritesItsTable) {
   CommandResult run = tactex(command);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("thesis, objects.segmentation.recall: 95 % after six pushes"), std::string::npos) << run.output;
-  const auto table = readCsv(dir / "out" / "table_small.csv");
-  ASSERT_EQ(table.size(), 2u);  // header, the one group of --small
-  EXPECT_EQ(table[0][0], "config.explore.max_pushes");
-  EXPECT_EQ(table[0][1], "objects.segmentation.recall.n");
-  EXPECT_EQ(table[1][0], "2");
-  EXPECT_EQ(table[1][1], "2");  // two repetitions, one row each
-  const double recall = std::stod(table[1][2]);
+  const test::CsvTable table = test::readCsvTable(dir / "out" / "table_small.csv");
+  ASSERT_EQ(table.rows.size(), 1u);  // the one group of --small
+  ASSERT_GE(table.columns.size(), 2u);
+  EXPECT_EQ(table.columns[0], "config.explore.max_pushes");
+  EXPECT_EQ(table.columns[1], "objects.segmentation.recall.n");
+  const auto& row = table.rows[0];
+  EXPECT_EQ(row.at("config.explore.max_pushes"), "2");
+  EXPECT_EQ(row.at("objects.segmentation.recall.n"), "2");  // two repetitions, one row each
+  const double recall = std::stod(row.at("objects.segmentation.recall.mean"));
   EXPECT_GT(recall, 0.5);
   EXPECT_LE(recall, 1.0);
-  EXPECT_LE(std::stod(table[1][6]), 2.0) << "objects.pushes.mean: at most the budget";
+  EXPECT_LE(std::stod(row.at("objects.pushes.mean")), 2.0) << "at most the budget";
   run = tactex(command);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("2 ok (2 from before)"), std::string::npos) << run.output;

@@ -3,6 +3,7 @@
 // one-box sweep, merged, equals a local `--jobs 2` run of the same sweep row for row (timing columns
 // aside). Every daemon started is stopped by its pid, whatever the test's outcome.
 
+#include "csv_table.hpp"
 #include "run_tactex.hpp"
 
 #include <tactex_test/fixtures.hpp>
@@ -19,8 +20,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -150,36 +149,6 @@ class LocalSlurm {
   std::string error_;
 };
 
-/// results.csv / steps.csv rows without timing columns, keyed by trial, object and step.
-std::map<std::string, std::string> deterministicRows(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string header, line;
-  std::getline(in, header);
-  std::vector<std::string> columns;
-  std::stringstream hs(header);
-  for (std::string c; std::getline(hs, c, ',');) columns.push_back(c);
-  std::map<std::string, std::string> rows;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::string cell;
-    bool quoted = false;
-    for (const char c : line) {
-      if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) cells.push_back(cell), cell.clear();
-      else cell += c;
-    }
-    cells.push_back(cell);
-    std::string key, kept;
-    for (size_t k = 0; k < columns.size() && k < cells.size(); ++k) {
-      const std::string& c = columns[k];
-      if (c == "trial" || c == "objects.id" || c == "step") key += cells[k] + "/";
-      if (c.size() < 2 || c.compare(c.size() - 2, 2, "_s") != 0) kept += c + "=" + cells[k] + ";";
-    }
-    rows[key] = kept;
-  }
-  return rows;
-}
-
 TEST(SweepSlurm, AnArrayJobOnALocalSlurmGivesTheLocalRunsTables) {
   for (const char* program : {"munged", "slurmctld", "slurmd", "sbatch", "sinfo"})
     if (which(program).empty())
@@ -203,7 +172,8 @@ TEST(SweepSlurm, AnArrayJobOnALocalSlurmGivesTheLocalRunsTables) {
   ASSERT_EQ(tactex("sweep run " + spec.string() + " --out " + (dir / "local").string() + " --jobs 2").exit_code, 0);
   ASSERT_EQ(tactex("sweep merge " + (dir / "local").string()).exit_code, 0);
   for (const char* table : {"results.csv", "steps.csv"}) {
-    const auto array = deterministicRows(dir / "array" / table), local = deterministicRows(dir / "local" / table);
+    const auto array = test::deterministicRows(test::readCsvTable(dir / "array" / table));
+    const auto local = test::deterministicRows(test::readCsvTable(dir / "local" / table));
     EXPECT_EQ(array.size(), local.size()) << table;
     EXPECT_EQ(array, local) << table;
   }
