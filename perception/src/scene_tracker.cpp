@@ -669,8 +669,12 @@ ModelRefinementResult SceneTracker::refineModel(const std::string& id, const Mod
   for (ObjectModel& model : models_) {
     if (model.id() != id) continue;
     std::vector<Image<std::uint8_t>> masks;
-    if (settings.whole_views && model.size() > 0)
-      for (int s = 0; s <= model.lastState(); ++s) masks.push_back(surfaceMask(model, s, settings.mask_depth_tolerance));
+    if (settings.whole_views && model.size() > 0) {  // only the states views are taken in (empty: none)
+      masks.resize(static_cast<size_t>(model.lastState() + 1));
+      masks[static_cast<size_t>(model.firstState())] = surfaceMask(model, model.firstState(), settings.mask_depth_tolerance);
+      for (const ModelTransition& t : model.transitions())
+        masks[static_cast<size_t>(t.from_state + 1)] = surfaceMask(model, t.from_state + 1, settings.mask_depth_tolerance);
+    }
     ModelRefinementResult result = refineModelPoses(model, observations_, settings, masks.empty() ? nullptr : &masks);
     if (result.status == ModelRefinementStatus::kOk || result.status == ModelRefinementStatus::kDisconnected)
       model = rebuildModel(model, result.T_camera_obj_refined, observations_);
