@@ -156,15 +156,15 @@ SweepRunSummary runSweep(const SweepRunOptions& options_in) {
       options.shard_index >= 0 ? experiments::shardTrials(all, options.shard_index, options.shard_count) : all;
   SweepRunSummary summary;
   summary.trials = static_cast<int>(mine.size());
-  std::vector<experiments::Trial> todo;
+  std::vector<experiments::Trial> pending;
   for (const experiments::Trial& t : mine) {
     const std::optional<json> done = readJsonFile(dir / "trials" / t.id / "trial.json");
     if (done && done->value("status", "") == "ok") ++summary.skipped;
-    else todo.push_back(t);
+    else pending.push_back(t);
   }
   std::cout << "sweep: " << all.size() << " trial(s)";
   if (options.shard_index >= 0) std::cout << ", shard " << options.shard_index << "/" << options.shard_count << ": " << mine.size();
-  std::cout << "; " << summary.skipped << " already done, " << todo.size() << " to run, " << options.jobs << " at a time\n";
+  std::cout << "; " << summary.skipped << " already done, " << pending.size() << " to run, " << options.jobs << " at a time\n";
 
   const bool tty = ::isatty(1);
   // Ctrl-C or a kill: the workers are stopped, finished trials stay (a re-run goes on from there).
@@ -181,9 +181,9 @@ SweepRunSummary runSweep(const SweepRunOptions& options_in) {
     const int finished = summary.ok + summary.failed;
     const double elapsed = std::chrono::duration<double>(Clock::now() - t_run).count();
     std::ostringstream line;
-    line << "  " << finished << "/" << todo.size() << " done, " << summary.failed << " failed";
-    if (finished > 0 && static_cast<size_t>(finished) < todo.size())
-      line << ", ETA " << duration(elapsed / finished * static_cast<double>(todo.size() - static_cast<size_t>(finished)));
+    line << "  " << finished << "/" << pending.size() << " done, " << summary.failed << " failed";
+    if (finished > 0 && static_cast<size_t>(finished) < pending.size())
+      line << ", ETA " << duration(elapsed / finished * static_cast<double>(pending.size() - static_cast<size_t>(finished)));
     std::cout << (tty ? "\r" : "") << line.str() << (tty ? "   " : "\n") << std::flush;
   };
   const auto finish = [&](const Worker& w, int status, bool timed_out) {
@@ -204,9 +204,9 @@ SweepRunSummary runSweep(const SweepRunOptions& options_in) {
     }
     progress();
   };
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < options.jobs) {
-      const experiments::Trial& t = todo[next++];
+  while (next < pending.size() || !running.empty()) {
+    while (next < pending.size() && static_cast<int>(running.size()) < options.jobs) {
+      const experiments::Trial& t = pending[next++];
       const fs::path tdir = dir / "trials" / t.id;
       fs::create_directories(tdir);
       fs::remove(tdir / "trial.json");  // a failed attempt's record goes; the new one is written at the end
@@ -242,7 +242,7 @@ SweepRunSummary runSweep(const SweepRunOptions& options_in) {
   }
   ::sigaction(SIGINT, &old_int, nullptr);
   ::sigaction(SIGTERM, &old_term, nullptr);
-  if (tty && !todo.empty()) std::cout << "\n";
+  if (tty && !pending.empty()) std::cout << "\n";
   summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return summary;
 }
