@@ -2,6 +2,7 @@
 
 #include "capture_job.hpp"
 #include "explore_job.hpp"
+#include "push_test_job.hpp"
 
 #include <tactex/experiments/sweep.hpp>
 #include <tactex/models/error.hpp>
@@ -255,10 +256,19 @@ void runSweepTrial(const std::string& spec_path, const std::string& out, const s
   if (it == all.end()) throw InputError(spec_path, "no trial " + id);
   const experiments::TrialInputs in = experiments::trialInputs(spec, *it, trialContext());
   const fs::path tdir = fs::path(out) / "trials" / id;
-  ExploreOptions options;
-  options.out = (tdir / "run").string();
-  options.pictures = false;
-  runExplore(in.scene, in.scene_name, in.settings, options);
+  if (spec.command == "push-test") {  // planning and execution alone: the configuration's planner
+    PushTestOptions options;
+    options.out = (tdir / "run").string();
+    options.pushes = spec.pushes;
+    options.seed = in.settings.seed;
+    options.planner = in.settings.planning.planner;
+    runPushTest(in.scene, options);
+  } else {
+    ExploreOptions options;
+    options.out = (tdir / "run").string();
+    options.pictures = false;
+    runExplore(in.scene, in.scene_name, in.settings, options);
+  }
   json j = trialJson(*it);
   j["status"] = "ok";
   j["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -281,6 +291,9 @@ void flatten(const json& j, const std::string& prefix, std::map<std::string, jso
       }
       if (!name.empty()) {
         if (!it.value().is_structured()) out[name] = it.value();
+        else if (it.value().is_object())  // seconds: {planning: x, ...} -> planning_s
+          for (auto t = it.value().begin(); t != it.value().end(); ++t)
+            if (!t.value().is_structured()) out[prefix + t.key() + "_s"] = t.value();
         continue;
       }
       flatten(it.value(), prefix + key + ".", out);
@@ -414,8 +427,28 @@ SweepMergeSummary mergeSweep(const std::string& out) {
     base["status"] = status;
     if (record && record->contains("error")) base["error"] = (*record)["error"];
     if (record && record->contains("seconds")) base["trial_s"] = (*record)["seconds"];
-    const std::optional<json> run = status == "ok" ? readJsonFile(dir / "trials" / id / "run" / "summary.json") : std::nullopt;
-    if (status == "ok" && !run) base["status"] = "failed", base["error"] = "no run/summary.json";
+    // explore writes summary.json, push-test push_test.json (its pushes are the steps).
+    const fs::path run_dir = dir / "trials" / id / "run";
+    std::optional<json> run = status == "ok" ? readJsonFile(run_dir / "summary.json") : std::nullopt;
+    const std::optional<json> pushes = status == "ok" && !run ? readJsonFile(run_dir / "push_test.json") : std::nullopt;
+    if (pushes) {
+      ++summary.ok;
+      json scalars = *pushes;
+      scalars.erase("pushes");
+      std::map<std::string, json> row = base;
+      flatten(scalars, "", row);
+      rows.push_back(row);
+      int k = 0;
+      for (const json& p : pushes->value("pushes", json::array())) {
+        std::map<std::string, json> srow = base;
+        srow["objects.id"] = p.value("object", "");
+        srow["step"] = k++;
+        flatten(p, "step.", srow);
+        step_rows.push_back(srow);
+      }
+      continue;
+    }
+    if (status == "ok" && !run) base["status"] = "failed", base["error"] = "no run/summary.json or run/push_test.json";
     if (!run) {
       status == "missing" ? ++summary.missing : ++summary.failed;
       rows.push_back(base);

@@ -138,10 +138,20 @@ SweepSpec parseSweep(const std::string& yaml_text, const std::string& name, cons
           continue;
         }
         if (!bv.IsScalar() || bv.Scalar().empty()) fail(name, bv, "base." + k, "expected a name");
+        if (k == "pushes") {
+          int n = 0;
+          try {
+            n = bv.as<int>();
+          } catch (const YAML::Exception&) {
+          }
+          if (n < 1) fail(name, bv, "base.pushes", "expected an integer >= 1");
+          spec.pushes = n;
+          continue;
+        }
         if (k == "scene") spec.scene = path(bv.Scalar());
         else if (k == "config") spec.config = path(bv.Scalar());
         else if (k == "command") spec.command = bv.Scalar();
-        else fail(name, bv, "base." + k, "unknown key (scene, config, command, generator)");
+        else fail(name, bv, "base." + k, "unknown key (scene, config, command, generator, pushes)");
       }
     } else if (key == "parameters") {
       if (!v.IsMap()) fail(name, v, "parameters", "expected a map of dotted keys to lists of values");
@@ -178,8 +188,8 @@ SweepSpec parseSweep(const std::string& yaml_text, const std::string& name, cons
       fail(name, v, key, "unknown key (base, parameters, mode, repetitions, seed)");
     }
   }
-  if (spec.command != "explore")
-    throw InputError(name, "base.command: '" + spec.command + "' cannot be swept yet (explore only)");
+  if (spec.command != "explore" && spec.command != "push-test")
+    throw InputError(name, "base.command: '" + spec.command + "' cannot be swept yet (explore, push-test)");
   if (spec.mode == SweepSpec::Mode::kList)
     for (const SweepParameter& p : spec.parameters)
       if (p.values.size() != spec.parameters.front().values.size())

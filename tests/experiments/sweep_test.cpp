@@ -82,6 +82,8 @@ TEST(Sweep, BadSweepsAreOneLineErrors) {
   EXPECT_NE(errorOf("parameters: {planner.xi1: [1]}\n").find("must start with config., scene. or generator."), std::string::npos);
   EXPECT_NE(errorOf("parameters: {generator.num_objects: [1]}\n").find("the sweep has no base.generator"), std::string::npos);
   EXPECT_NE(errorOf("base: {command: rocks}\n").find("cannot be swept yet"), std::string::npos);
+  EXPECT_NE(errorOf("base: {command: push-test, pushes: 0}\n").find("base.pushes: expected an integer >= 1"), std::string::npos);
+  EXPECT_EQ(parseSweep("base: {command: push-test, pushes: 4}\n", "s.yaml", ".").pushes, 4);
   EXPECT_NE(errorOf("repetitions: 0\n").find("repetitions: expected an integer >= 1"), std::string::npos);
   EXPECT_NE(errorOf("parameters: [1,\n").find("malformed YAML"), std::string::npos);
   EXPECT_NE(test::inputError([] { loadSweep("/nonexistent/sweep.yaml"); }).find("/nonexistent/sweep.yaml"), std::string::npos);

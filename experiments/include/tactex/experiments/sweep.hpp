@@ -8,7 +8,7 @@
 //     generator: {num_objects: 4, objects_from: [procedural, ycb]}   # optional: random objects on
 //                                       # the scene's table (models/scene_generator.hpp), seeded per trial
 //     config: ../explore/default.yaml   # left out: the built-in defaults
-//     command: explore
+//     command: explore                  # or push-test (with base.pushes: N per object)
 //   parameters:                         # dotted keys; the first word says which file they change
 //     config.planner.theta_star_deg: [15, 30, 45]
 //     scene.sensor.noise: [none, kinect]
@@ -39,7 +39,8 @@ struct SweepSpec {
   std::string source;          // the sweep file (for messages)
   std::string scene;           // absolute path; "" = the embedded default scene
   std::string config;          // absolute path; "" = the built-in defaults
-  std::string command = "explore";
+  std::string command = "explore";  // or push-test (planning and execution with oracle models)
+  int pushes = 3;              // push-test: planned pushes per movable object (base.pushes)
   std::string generator;       // base.generator as YAML ("" none): keys of SceneGeneratorSettings,
                                // objects_from: [procedural, ycb] (ycb: TACTEX_DATA_DIR/objects/ycb)
   std::vector<SweepParameter> parameters;  // in file order
