@@ -3,6 +3,7 @@
 // refined poses beside them, explore's outputs and summary keys; a capture missing a frame file
 // is one line naming it, exit 2, nothing written.
 
+#include "read_json.hpp"
 #include "run_tactex.hpp"
 
 #include <tactex_test/fixtures.hpp>
@@ -19,11 +20,6 @@ namespace fs = std::filesystem;
 
 namespace tactex {
 namespace {
-
-nlohmann::json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 const fs::path& oneBoxRun() {  // an exploration of one box: its capture is what a robot would record
   static const fs::path dir = [] {
@@ -45,7 +41,7 @@ TEST(Refine, ACaptureGivesExploresOutputsWithRefinedPoses) {
   std::cout << "[ measured ] " << run.output;
   for (const char* f : {"summary.json", "trace.jsonl", "report.html", "models/o0.ply", "masks/000_o0.png", "overlays"})
     EXPECT_TRUE(fs::exists(dir / "refine" / f)) << f;
-  const nlohmann::json s = readJson(dir / "refine" / "summary.json");
+  const nlohmann::json s = test::readJson(dir / "refine" / "summary.json");
   ASSERT_EQ(s["objects"].size(), 1u);
   const nlohmann::json& o = s["objects"][0];
   EXPECT_EQ(o["true_id"], "box");
@@ -60,7 +56,7 @@ TEST(Refine, ACaptureGivesExploresOutputsWithRefinedPoses) {
   EXPECT_EQ(o["poses"].size(), s["states"].get<size_t>());
   // The exploration tracked the same frames: the same sequential chain. Recorded pushes have no
   // plan, so no push errors.
-  const nlohmann::json x = readJson(dir / "explore" / "summary.json");
+  const nlohmann::json x = test::readJson(dir / "explore" / "summary.json");
   const nlohmann::json& xe = x["objects"][0]["pose_error"];
   EXPECT_NEAR(xe["sequential"]["rot_deg"].get<double>(), e["sequential"]["rot_deg"].get<double>(), 1e-9);
   EXPECT_NEAR(xe["sequential"]["trans_m"].get<double>(), e["sequential"]["trans_m"].get<double>(), 1e-12);
@@ -74,7 +70,7 @@ TEST(Refine, WithoutRefinementThePosesAreTheTrackedOnes) {
   const CommandResult run = tactex("refine " + (dir / "explore" / "capture").string() + " --no-refine --no-pictures --out " +
                                    (dir / "tracked").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const nlohmann::json o = readJson(dir / "tracked" / "summary.json")["objects"][0];
+  const nlohmann::json o = test::readJson(dir / "tracked" / "summary.json")["objects"][0];
   EXPECT_FALSE(o.contains("refinement"));
   EXPECT_TRUE(o["pose_error"]["refined"].is_null());
   EXPECT_EQ(o["pose_error"]["measured_at"], "object frame origin");  // no scene: no true centroid

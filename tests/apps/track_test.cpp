@@ -2,6 +2,7 @@
 // the true object, tracked within tolerance, masks scored, pictures and PLY models written; bad input
 // is one line and writes nothing; the same capture gives the same numbers.
 
+#include "read_json.hpp"
 #include "run_tactex.hpp"
 
 #include <tactex_test/fixtures.hpp>
@@ -19,11 +20,6 @@ namespace fs = std::filesystem;
 namespace tactex {
 namespace {
 
-nlohmann::json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
 const fs::path& demoCapture() {  // the demo's three pushes: can, book, mug (5 frames per state)
   static const fs::path dir = [] {
     const fs::path d = test::scratchFolder("track_demo");
@@ -39,7 +35,7 @@ TEST(Track, DemoPushesGiveOneTrackedModelPerPushedObject) {
   const std::string scene = test::sourcePath("configs/scenes/tabletop.yaml");
   const CommandResult run = tactex("track " + (dir / "cap").string() + " --out " + (dir / "track").string() + " --scene " + scene);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  const nlohmann::json j = readJson(dir / "track" / "track.json");
+  const nlohmann::json j = test::readJson(dir / "track" / "track.json");
   EXPECT_EQ(j["states"], 4);
   ASSERT_EQ(j["steps"].size(), 3u);
   std::set<std::string> truths;
@@ -79,7 +75,7 @@ TEST(Track, TheSameCaptureGivesTheSameNumbers) {
   const fs::path dir = demoCapture();
   for (const char* out : {"a", "b"})
     ASSERT_EQ(tactex("track " + (dir / "cap").string() + " --out " + (dir / out).string() + " --no-pictures --no-grabcut").exit_code, 0);
-  nlohmann::json a = readJson(dir / "a" / "track.json"), b = readJson(dir / "b" / "track.json");
+  nlohmann::json a = test::readJson(dir / "a" / "track.json"), b = test::readJson(dir / "b" / "track.json");
   for (nlohmann::json* j : {&a, &b}) {  // timings differ, everything else must not
     j->erase("seconds_total");
     j->erase("capture");
