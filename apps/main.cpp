@@ -7,6 +7,7 @@
 #include "plan_job.hpp"
 #include "experiment_job.hpp"
 #include "refine_job.hpp"
+#include "rocks_job.hpp"
 #include "sweep_job.hpp"
 #include "refine_scans_job.hpp"
 #include "push_test_job.hpp"
@@ -253,6 +254,16 @@ int main(int argc, char** argv) {
   refine_cmd->add_flag("!--no-refine", refine.refine, "Tracking and merging only (refine.enabled off): the sequential poses");
   refine_cmd->add_flag("!--no-pictures", refine.pictures, "Do not write overlays/");
 
+  tactex::RocksOptions rocks;
+  std::uint64_t rocks_seed = 0;
+  auto* rocks_cmd = app.add_subcommand(
+      "rocks", "Rock sampling on a terrain scene: range image, features, automatic selection (rock paper; notebooks_docs/rocks.md)");
+  rocks_cmd->add_option("--scene", rocks.scene, "Terrain scene (tactex-scene/2), e.g. configs/scenes/rocks.yaml")->required();
+  rocks_cmd->add_option("--out", rocks.out, "Output folder (replaced when complete)")->required();
+  auto* rocks_seed_option = rocks_cmd->add_option("--seed", rocks_seed, "Seed of the sand, the rocks and the sensor noise (overrides the scene's)");
+  rocks_cmd->add_option("--stage", rocks.stage, "How far the cycle goes")->capture_default_str();
+  rocks_cmd->add_flag("!--no-pictures", rocks.pictures, "Do not write the pictures");
+
   auto* sweep_cmd = app.add_subcommand("sweep", "Parameter sweeps: run a sweep file's trials in worker processes, merge them into CSV");
   sweep_cmd->require_subcommand(1);
   tactex::SweepRunOptions sweep_run;
@@ -373,6 +384,13 @@ int main(int argc, char** argv) {
       }
       experiment.self = std::filesystem::read_symlink("/proc/self/exe").string();
       return tactex::runExperiment(experiment);
+    } else if (*rocks_cmd) {
+      if (*rocks_seed_option) rocks.seed = rocks_seed;
+      const tactex::RocksSummary r = tactex::runRocks(rocks);
+      std::cout << "rocks: " << r.rocks << " rock(s), " << r.graspable << " graspable; " << r.starts << " starting point(s), "
+                << r.starts_on_rocks << " on a rock; graspable rocks found " << r.graspable_found << "/" << r.graspable
+                << "; features " << r.features_s << " s, selection " << r.selection_s << " s, wall " << r.wall_time_s << " s\n"
+                << "  wrote " << rocks.out << "/ (summary.json, range/, features.png, selection.png)\n";
     } else if (*refine_cmd) {
       if (*refine_seed_option) refine.seed = refine_seed;
       printExploreSummary("refine", tactex::runRefine(refine));

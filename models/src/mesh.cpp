@@ -179,7 +179,7 @@ TriangleMesh makeCylinder(double radius, double height, int segments) {
 }
 
 TriangleMesh makeSuperquadric(const Eigen::Vector3d& a, const Eigen::Vector2d& e, int rings, int segments) {
-  // rock paper Eq. (1): x = a1 C(eta)^e1 C(omega)^e2, y = a2 C(eta)^e1 S(omega)^e2, z = a3 S(eta)^e1,
+  // rock paper Sec. 3.2, the parametric form of Eq. (5): x = a1 C(eta)^e1 C(omega)^e2, y = a2 C(eta)^e1 S(omega)^e2, z = a3 S(eta)^e1,
   // with eta in [-pi/2, pi/2] (latitude) and omega in [-pi, pi) (longitude).
   TriangleMesh m;
   m.vertices.push_back(f3(0, 0, -a.z()));  // south pole

@@ -275,6 +275,9 @@ std::vector<SceneObject> readObjects(const Value& v) {
 Scene parseScene(const std::string& yaml_text, const std::string& name, const std::string& base_dir) {
   const fs::path dir = fs::absolute(base_dir.empty() ? fs::current_path() : fs::path(base_dir));
   const Value root = parse(yaml_text, {name, dir});
+  if (root.node.IsMap() && root.node["format"] && root.node["format"].IsScalar() &&
+      root.node["format"].Scalar() == "tactex-scene/2")
+    fail(root, "a terrain scene (tactex-scene/2, rock sampling): use `tactex rocks`, not a table-top command");
   const Map m(root, {"format", "table", "camera", "sensor", "robot", "objects"});
 
   if (const auto format = m.get("format"); format && text(*format) != kFormat)

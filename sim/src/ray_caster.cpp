@@ -89,14 +89,7 @@ struct RayCaster::Impl {
 };
 
 RayCaster::RayCaster(const Scene& scene, const RayCasterSettings& settings) : impl_(std::make_unique<Impl>()) {
-  if (settings.build_threads < 0) throw std::invalid_argument("RayCaster: build_threads must be >= 0");
-  const std::string config = settings.build_threads > 0 ? "threads=" + std::to_string(settings.build_threads) : "";
-  impl_->device = rtcNewDevice(config.c_str());
-  if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
-  impl_->top = rtcNewScene(impl_->device);
-  rtcSetSceneFlags(impl_->top, RTC_SCENE_FLAG_DYNAMIC);
-  rtcSetSceneBuildQuality(impl_->top, RTC_BUILD_QUALITY_LOW);
-
+  start(settings);
   // The table: a slab whose top is z = 0.
   const TableSpec& table = scene.table;
   impl_->addMesh(makeBox(Eigen::Vector3d(table.size.x(), table.size.y(), table.thickness)), "table");
@@ -113,6 +106,28 @@ RayCaster::RayCaster(const Scene& scene, const RayCasterSettings& settings) : im
   setObjectPoses(poses);
 }
 
+RayCaster::RayCaster(const TriangleMesh& ground, const Isometry3& T_world_ground,
+                     const std::vector<const TriangleMesh*>& bodies, const std::vector<Isometry3>& T_world_bodies,
+                     const std::string& name, const RayCasterSettings& settings)
+    : impl_(std::make_unique<Impl>()) {
+  if (bodies.size() != T_world_bodies.size()) throw std::invalid_argument("RayCaster: one pose per body");
+  start(settings);
+  impl_->addMesh(ground, name + ": ground");
+  impl_->setTransform(0, T_world_ground);
+  for (size_t i = 0; i < bodies.size(); ++i) impl_->addMesh(*bodies[i], name + ": body " + std::to_string(i));
+  setObjectPoses(T_world_bodies);
+}
+
+void RayCaster::start(const RayCasterSettings& settings) {
+  if (settings.build_threads < 0) throw std::invalid_argument("RayCaster: build_threads must be >= 0");
+  const std::string config = settings.build_threads > 0 ? "threads=" + std::to_string(settings.build_threads) : "";
+  impl_->device = rtcNewDevice(config.c_str());
+  if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
+  impl_->top = rtcNewScene(impl_->device);
+  rtcSetSceneFlags(impl_->top, RTC_SCENE_FLAG_DYNAMIC);
+  rtcSetSceneBuildQuality(impl_->top, RTC_BUILD_QUALITY_LOW);
+}
+
 RayCaster::~RayCaster() = default;
 
 size_t RayCaster::objectCount() const { return impl_->meshes.size() - 1; }
@@ -127,14 +142,18 @@ void RayCaster::setObjectPoses(const std::vector<Isometry3>& T_world_objects) {
 }
 
 void RayCaster::trace(const PinholeCamera& camera, double projector_offset, RayHits& hits) const {
+  const Vec3 projector = camera.T_world_camera * Vec3(projector_offset, 0.0, 0.0);
+  trace(camera, projector_offset != 0.0 ? &projector : nullptr, hits);
+}
+
+void RayCaster::trace(const PinholeCamera& camera, const Vec3* projector_world, RayHits& hits) const {
   const Intrinsics& K = camera.K;
   const int W = K.width, H = K.height;
   if (!hits.sameSize(W, H)) hits = RayHits(W, H);
   const Eigen::Matrix3f R = camera.T_world_camera.linear().cast<float>();
   const Eigen::Vector3f origin = camera.T_world_camera.translation().cast<float>();
-  const Eigen::Vector3f projector =
-      (camera.T_world_camera * Vec3(projector_offset, 0.0, 0.0)).cast<float>();
-  const bool shadows = projector_offset != 0.0;
+  const bool shadows = projector_world != nullptr;
+  const Eigen::Vector3f projector = shadows ? Eigen::Vector3f(projector_world->cast<float>()) : Eigen::Vector3f::Zero();
   const float inf = std::numeric_limits<float>::infinity();
 
   RTCIntersectContext context;

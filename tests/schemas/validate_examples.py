@@ -4,7 +4,8 @@
 Usage: /usr/bin/python3 tests/schemas/validate_examples.py <source_dir> <path-to-tactex-binary>
 
 1. every configs/scenes/*.yaml and tests/fixtures/scenes/good/*.yaml is valid against
-   schemas/tactex-scene-1.schema.json (and there is at least one such file);
+   schemas/tactex-scene-1.schema.json, or tactex-scene-2.schema.json when it declares that format
+   (and there is at least one file of each);
 2. every tests/fixtures/scenes/schema_bad/*.yaml is rejected by that schema;
 3. `tactex render` writes a capture whose capture.yaml is valid against
    schemas/tactex-capture-1.schema.json, and hand-made bad capture documents are rejected;
@@ -111,12 +112,22 @@ def check_rejected(validator, path, results):
         results.ok(path, "rejected as expected (" + error + ")")
 
 
-def check_examples(source, schema, good_globs, bad_glob, what, results):
-    """Every file matching good_globs (paths relative to source) validates against schema; every
-    file matching bad_glob is rejected; finding no good example is itself a failure."""
+def declared_format(path):
+    """The file's top-level `format` value, or None (unreadable files are reported by the checks)."""
+    try:
+        document = load_yaml(path)
+    except (OSError, yaml.YAMLError):
+        return None
+    return document.get("format") if isinstance(document, dict) else None
+
+
+def check_examples(source, schema, good_globs, bad_glob, what, results, keep=lambda path: True):
+    """Every file matching good_globs (paths relative to source) and `keep` validates against
+    schema; every file matching bad_glob (and `keep`) is rejected; finding no good example is itself
+    a failure."""
     validator = load_schema(os.path.join(source, "schemas", schema), results)
-    good = sorted(sum((glob.glob(os.path.join(source, g)) for g in good_globs), []))
-    bad = sorted(glob.glob(os.path.join(source, bad_glob)))
+    good = sorted(p for p in sum((glob.glob(os.path.join(source, g)) for g in good_globs), []) if keep(p))
+    bad = sorted(p for p in glob.glob(os.path.join(source, bad_glob)) if keep(p))
     if not good:
         results.fail(what + " examples", "no " + " or ".join(good_globs) + " found")
     if validator is None:
@@ -128,9 +139,14 @@ def check_examples(source, schema, good_globs, bad_glob, what, results):
 
 
 def check_scenes(source, results):
-    check_examples(source, "tactex-scene-1.schema.json",
-                   ["configs/scenes/*.yaml", "tests/fixtures/scenes/good/*.yaml"],
-                   "tests/fixtures/scenes/schema_bad/*.yaml", "scene", results)
+    """Table-top scenes (tactex-scene/1, the format key optional) and terrain scenes (tactex-scene/2)
+    of the same folders, each against its own schema."""
+    good = ["configs/scenes/*.yaml", "tests/fixtures/scenes/good/*.yaml"]
+    bad = "tests/fixtures/scenes/schema_bad/*.yaml"
+    terrain = lambda path: declared_format(path) == "tactex-scene/2"
+    check_examples(source, "tactex-scene-1.schema.json", good, bad, "scene", results,
+                   keep=lambda path: not terrain(path))
+    check_examples(source, "tactex-scene-2.schema.json", good, bad, "terrain scene", results, keep=terrain)
 
 
 def check_actions(source, results):

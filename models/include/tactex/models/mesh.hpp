@@ -62,7 +62,7 @@ std::vector<Eigen::Vector3d> sampleSurface(
 // bounding box unless stated otherwise.
 TriangleMesh makeBox(const Eigen::Vector3d& size);
 TriangleMesh makeCylinder(double radius, double height, int segments = 48);
-/// Superquadric (rock paper Eq. (1)): semi-axes a, shape exponents e = (e1 north-south, e2 east-west).
+/// Superquadric (rock paper Sec. 3.2, Eq. (5)): semi-axes a, shape exponents e = (e1 north-south, e2 east-west).
 TriangleMesh makeSuperquadric(const Eigen::Vector3d& a, const Eigen::Vector2d& e, int rings = 32,
                               int segments = 48);
 

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace tactex::sim {
@@ -33,6 +34,10 @@ class RayCaster {
  public:
   /// Builds one BVH per mesh (table slab and each object); objects start at their scene poses.
   explicit RayCaster(const Scene& scene, const RayCasterSettings& settings = {});
+  /// Any ground (surface 1: a table, a terrain) and bodies (surface 2 + i) at their poses; `name`
+  /// prefixes mesh errors.
+  RayCaster(const TriangleMesh& ground, const Isometry3& T_world_ground, const std::vector<const TriangleMesh*>& bodies,
+            const std::vector<Isometry3>& T_world_bodies, const std::string& name, const RayCasterSettings& settings = {});
   ~RayCaster();
   RayCaster(const RayCaster&) = delete;
   RayCaster& operator=(const RayCaster&) = delete;
@@ -44,9 +49,12 @@ class RayCaster {
   /// Traces all pixels in 4 x 4 packets of 16 rays. With `projector_offset` (m, along the camera's
   /// x axis) not zero, also casts the occlusion ray from each hit towards the projector.
   void trace(const PinholeCamera& camera, double projector_offset, RayHits& hits) const;
+  /// The same with the projector anywhere (world frame), or no shadow rays when null.
+  void trace(const PinholeCamera& camera, const Vec3* projector_world, RayHits& hits) const;
 
  private:
   struct Impl;
+  void start(const RayCasterSettings& settings);
   std::unique_ptr<Impl> impl_;
 };
 

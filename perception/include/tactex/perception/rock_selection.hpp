@@ -1,0 +1,56 @@
+#pragma once
+// Automatic object selection of the rock paper (Sec. 5, Fig. 12; notebooks_docs/rocks.md): an object
+// shades the terrain from the projector, so from each range-shadow region and the geometric sensor
+// model follow the region R where the occluding object must lie and a starting point S inside it, at
+// the nominal distance D from the shadow's near end A. Shadows too small (noise) or too large
+// (unmanipulable objects) are dropped.
+
+#include <tactex/models/range_image.hpp>
+#include <tactex/models/terrain.hpp>
+
+#include <string>
+#include <vector>
+
+namespace tactex::perception {
+
+struct ObjectSelectionSettings {
+  double nominal_distance = 0.025;  // m, D: the average expected object radius
+  double height_to_radius = 0.6;    // D is at most this times the occluder's implied height
+  double min_height = 0.004;        // m, objects implied lower than this cast noise shadows
+  double max_height = 0.08;         // m, higher ones are too large for the gripper
+  double min_width = 0.008;         // m, the shadow's extent across the light
+  double max_width = 0.10;          // m
+  int min_shadow_pixels = 6;        // smaller shadow regions are noise
+  double merge_distance = 0.02;     // m, starting points closer than this are one object (larger shadow kept)
+
+  std::string validate() const;
+};
+
+enum class ShadowVerdict { kKept, kTooFewPixels, kNoLitBoundary, kTooSmall, kTooLarge, kMerged, kNoPixelForStart };
+const char* toString(ShadowVerdict verdict);
+
+struct ShadowRegion {
+  std::vector<int> pixels;         // v * width + u
+  Vec3 A{0, 0, 0}, B{0, 0, 0};     // m, world: the shadow's near end (on the occluder) and far end
+  Eigen::Vector2d light{1.0, 0.0};  // horizontal unit illumination direction at the shadow
+  double implied_height = 0.0;     // m, of the occluder: |B - A| tan(elevation of L_B)
+  double width = 0.0;              // m, across the light
+  ShadowVerdict verdict = ShadowVerdict::kKept;
+};
+
+struct StartPoint {
+  int u = 0, v = 0;                 // pixel of S
+  Vec3 point{0, 0, 0};              // m, world: the measured point at that pixel
+  int shadow = -1;                  // index into ObjectSelection::shadows
+};
+
+struct ObjectSelection {
+  std::vector<ShadowRegion> shadows;
+  std::vector<StartPoint> starts;
+  double seconds = 0.0;
+};
+
+ObjectSelection selectObjects(const RangeImage& image, const RangeSensorGeometry& sensor,
+                              const ObjectSelectionSettings& settings = {});
+
+}  // namespace tactex::perception

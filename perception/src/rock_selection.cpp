@@ -1,0 +1,197 @@
+// rock paper Sec. 5, Fig. 12 (notebooks_docs/rocks.md, "Automatic object selection").
+
+#include <tactex/perception/rock_selection.hpp>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace tactex::perception {
+
+std::string ObjectSelectionSettings::validate() const {
+  if (!(nominal_distance > 0.0)) return "nominal_distance must be positive";
+  if (!(height_to_radius > 0.0)) return "height_to_radius must be positive";
+  if (!(min_height >= 0.0 && max_height > min_height)) return "need 0 <= min_height < max_height";
+  if (!(min_width >= 0.0 && max_width > min_width)) return "need 0 <= min_width < max_width";
+  if (min_shadow_pixels < 1) return "min_shadow_pixels must be at least 1";
+  if (!(merge_distance >= 0.0)) return "merge_distance must be >= 0";
+  return "";
+}
+
+const char* toString(ShadowVerdict verdict) {
+  switch (verdict) {
+    case ShadowVerdict::kKept: return "kept";
+    case ShadowVerdict::kTooFewPixels: return "too_few_pixels";
+    case ShadowVerdict::kNoLitBoundary: return "no_lit_boundary";
+    case ShadowVerdict::kTooSmall: return "too_small";
+    case ShadowVerdict::kTooLarge: return "too_large";
+    case ShadowVerdict::kMerged: return "merged";
+    case ShadowVerdict::kNoPixelForStart: return "no_pixel_for_start";
+  }
+  return "?";
+}
+
+ObjectSelection selectObjects(const RangeImage& image, const RangeSensorGeometry& sensor,
+                              const ObjectSelectionSettings& settings) {
+  if (const std::string problem = settings.validate(); !problem.empty())
+    throw std::invalid_argument("ObjectSelectionSettings: " + problem);
+  if (const std::string problem = image.validate(); !problem.empty())
+    throw std::invalid_argument("selectObjects: " + problem);
+  const auto t0 = std::chrono::steady_clock::now();
+  const int W = image.width(), H = image.height();
+  cv::Mat shadow(H, W, CV_8U, cv::Scalar(0));
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) shadow.at<std::uint8_t>(v, u) = image.shadow(u, v) ? 255 : 0;
+  cv::Mat labels;
+  const int n = cv::connectedComponents(shadow, labels, 8, CV_32S);
+  ObjectSelection out;
+  out.shadows.resize(static_cast<size_t>(std::max(0, n - 1)));
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u)
+      if (const int l = labels.at<int>(v, u); l > 0) out.shadows[static_cast<size_t>(l - 1)].pixels.push_back(v * W + u);
+
+  const Vec3& P = sensor.projector;
+  struct Candidate {
+    StartPoint start;
+    size_t size;
+  };
+  std::vector<Candidate> candidates;
+  for (size_t s = 0; s < out.shadows.size(); ++s) {
+    ShadowRegion& region = out.shadows[s];
+    if (region.pixels.size() < static_cast<size_t>(settings.min_shadow_pixels)) {
+      region.verdict = ShadowVerdict::kTooFewPixels;
+      continue;
+    }
+    // The lit, measured pixels bordering the shadow (8-neighbours): their mean gives the light's
+    // horizontal direction l there (Fig. 12's L seen from above) and its direction in the image.
+    Vec3 mean = Vec3::Zero();
+    size_t count = 0;
+    for (const int i : region.pixels) {
+      const int u = i % W, v = i / W;
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          const int uu = u + du, vv = v + dv;
+          if ((du || dv) && uu >= 0 && vv >= 0 && uu < W && vv < H && image.valid(uu, vv)) {
+            mean += image.point(uu, vv).cast<double>();
+            ++count;
+          }
+        }
+    }
+    Eigen::Vector2d l = count ? Eigen::Vector2d((mean / static_cast<double>(count) - P).head<2>()) : Eigen::Vector2d::Zero();
+    if (count < 2 || !(l.norm() > 1e-9)) {
+      region.verdict = ShadowVerdict::kNoLitBoundary;
+      continue;
+    }
+    mean /= static_cast<double>(count);
+    l.normalize();
+    region.light = l;
+    const Isometry3 T_camera_world = sensor.camera.T_world_camera.inverse();
+    const Vec3 towards = mean - 0.01 * Vec3(l.x(), l.y(), 0.0);
+    Eigen::Vector2d step = sensor.camera.project(T_camera_world * towards) - sensor.camera.project(T_camera_world * mean);
+    if (!(step.norm() > 1e-9)) {
+      region.verdict = ShadowVerdict::kNoLitBoundary;
+      continue;
+    }
+    step.normalize();  // one pixel towards the projector, in the image
+    // The 1-D geometry of Fig. 12 along every image line through the shadow parallel to the light:
+    // from each shadow pixel, the first lit pixel towards the projector is the occluder's side (A),
+    // the first away from it the far end (B).
+    std::vector<Vec3> near, far;
+    const int reach = W + H;
+    for (const int i : region.pixels) {
+      for (const double sign : {1.0, -1.0}) {
+        double u = i % W, v = i / W;
+        for (int k = 0; k < reach; ++k) {
+          u += sign * step.x(), v += sign * step.y();
+          const int ui = static_cast<int>(std::lround(u)), vi = static_cast<int>(std::lround(v));
+          if (ui < 0 || vi < 0 || ui >= W || vi >= H) break;
+          if (labels.at<int>(vi, ui) == static_cast<int>(s) + 1) continue;
+          if (image.valid(ui, vi)) (sign > 0 ? near : far).push_back(image.point(ui, vi).cast<double>());
+          break;
+        }
+      }
+    }
+    if (near.empty() || far.empty()) {
+      region.verdict = ShadowVerdict::kNoLitBoundary;
+      continue;
+    }
+    const auto average = [](const std::vector<Vec3>& points) {
+      Vec3 m = Vec3::Zero();
+      for (const Vec3& p : points) m += p;
+      return Vec3(m / static_cast<double>(points.size()));
+    };
+    region.A = average(near);
+    region.B = average(far);
+    const Eigen::Vector2d across(-l.y(), l.x());
+    double t_min = std::numeric_limits<double>::infinity(), t_max = -t_min;
+    for (const std::vector<Vec3>* side : {&near, &far})
+      for (const Vec3& p : *side) t_min = std::min(t_min, p.head<2>().dot(across)), t_max = std::max(t_max, p.head<2>().dot(across));
+    region.width = t_max - t_min;
+    const double s_min = region.A.head<2>().dot(l), s_max = region.B.head<2>().dot(l);
+    // The occluder's height from the shadow's length and the grazing ray's elevation at B.
+    const double run = (P - region.B).head<2>().norm();
+    const double tan_elevation = run > 0.0 ? (P.z() - region.B.z()) / run : 0.0;
+    region.implied_height = (s_max - s_min) * tan_elevation;
+    if (region.implied_height < settings.min_height || region.width < settings.min_width) {
+      region.verdict = ShadowVerdict::kTooSmall;
+      continue;
+    }
+    if (region.implied_height > settings.max_height || region.width > settings.max_width) {
+      region.verdict = ShadowVerdict::kTooLarge;
+      continue;
+    }
+    // S: D from A towards the projector, at A's height, moved to the nearest measured pixel.
+    // D is the nominal radius, but no more than height_to_radius times the occluder's implied
+    // height: a small rock's shadow is short, and S must stay inside it (rocks.md).
+    const double D = std::min(settings.nominal_distance, settings.height_to_radius * region.implied_height);
+    Vec3 S = region.A;
+    S.head<2>() -= D * l;
+    const Vec3 S_camera = sensor.camera.T_world_camera.inverse() * S;
+    if (!(S_camera.z() > 0.0)) {
+      region.verdict = ShadowVerdict::kNoPixelForStart;
+      continue;
+    }
+    const Vec2 uv = sensor.camera.project(S_camera);
+    const int u0 = static_cast<int>(std::lround(uv.x())), v0 = static_cast<int>(std::lround(uv.y()));
+    int best_u = -1, best_v = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int dv = -4; dv <= 4; ++dv)
+      for (int du = -4; du <= 4; ++du) {
+        const int u = u0 + du, v = v0 + dv;
+        if (u < 0 || v < 0 || u >= W || v >= H || !image.valid(u, v)) continue;
+        const double d = du * du + dv * dv;
+        if (d < best) best = d, best_u = u, best_v = v;
+      }
+    if (best_u < 0) {
+      region.verdict = ShadowVerdict::kNoPixelForStart;
+      continue;
+    }
+    Candidate c;
+    c.start.u = best_u, c.start.v = best_v;
+    c.start.point = image.point(best_u, best_v).cast<double>();
+    c.start.shadow = static_cast<int>(s);
+    c.size = region.pixels.size();
+    candidates.push_back(c);
+  }
+  // One start per object: of starts closer than merge_distance, the one of the larger shadow.
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.size > b.size; });
+  for (const Candidate& c : candidates) {
+    const bool near = std::any_of(out.starts.begin(), out.starts.end(), [&](const StartPoint& s) {
+      return (s.point - c.start.point).head<2>().norm() < settings.merge_distance;
+    });
+    if (near) {
+      out.shadows[static_cast<size_t>(c.start.shadow)].verdict = ShadowVerdict::kMerged;
+      continue;
+    }
+    out.starts.push_back(c.start);
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace tactex::perception

@@ -1,0 +1,62 @@
+// `tactex rocks --stage perception` on the default terrain: the range capture, the pictures and a
+// summary whose selection is scored against the scene's truth; bad scenes fail with one line and
+// write nothing.
+
+#include "run_tactex.hpp"
+
+#include <tactex_test/fixtures.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace tactex {
+namespace {
+
+TEST(Rocks, ThePerceptionStageWritesTheRangeImagesPicturesAndAScoredSummary) {
+  const fs::path out = fs::path(test::scratchFolder("rocks_perception")) / "run";
+  const std::string scene = test::sourcePath("configs/scenes/rocks.yaml");
+  const CommandResult run = tactex("rocks --scene " + scene + " --out " + out.string() + " --seed 4");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* f : {"summary.json", "features.png", "selection.png", "range/x.png", "range/status.png", "range/range.yaml"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream in(out / "summary.json");
+  const json s = json::parse(in);
+  EXPECT_EQ(s["seed"], 4);
+  ASSERT_GE(s["rocks"].size(), 3u);
+  const json& sel = s["selection"];
+  EXPECT_GE(sel["graspable"].get<int>(), 1);
+  // Seed 4 (measured): every starting point on a rock, and every graspable rock found.
+  EXPECT_GE(sel["precision"].get<double>(), 0.8) << sel.dump();
+  EXPECT_GE(sel["recall"].get<double>(), 0.8) << sel.dump();
+  EXPECT_GT(s["features"]["shadow_pixels"].get<int>(), 0);
+  EXPECT_GT(s["features"]["discontinuity_pixels"].get<int>(), 0);
+  // The same seed, the same numbers.
+  const fs::path again = fs::path(test::scratchFolder("rocks_perception_again")) / "run";
+  ASSERT_EQ(tactex("rocks --scene " + scene + " --out " + again.string() + " --seed 4 --no-pictures").exit_code, 0);
+  std::ifstream in2(again / "summary.json");
+  const json s2 = json::parse(in2);
+  EXPECT_EQ(s2["selection"]["starts"], sel["starts"]);
+  EXPECT_EQ(s2["rocks"], s["rocks"]);
+}
+
+TEST(Rocks, BadScenesFailWithOneLineAndWriteNothing) {
+  const fs::path dir = test::scratchFolder("rocks_bad");
+  test::writeText((dir / "bad.yaml").string(), "format: tactex-scene/2\nterrain: {size: [0.4, 0.4], cell: -1}\n");
+  const CommandResult run = tactex("rocks --scene " + (dir / "bad.yaml").string() + " --out " + (dir / "run").string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("bad.yaml:2: terrain.cell"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(dir / "run"));
+  const CommandResult table = tactex("rocks --scene " + test::sourcePath("configs/scenes/tabletop.yaml") + " --out " + (dir / "run").string());
+  EXPECT_EQ(table.exit_code, 2) << table.output;
+  EXPECT_NE(table.output.find("tabletop.yaml"), std::string::npos) << table.output;
+  EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
+}  // namespace
+}  // namespace tactex
