@@ -29,25 +29,6 @@ const Vec3 kDefaultLookAt(0.0, 0.0, 0.0);           // m, world frame
 
 // ---- Scene-specific values ----------------------------------------------------------------------
 
-template <int N>
-Eigen::Matrix<double, N, 1> vector(const Value& v, Bound bound = Bound::kAny) {
-  const std::vector<double> x = numbers(v, N, bound);
-  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(x.data());
-}
-template <int N>
-Eigen::Matrix<double, N, 1> vector(const std::optional<Value>& v, const Eigen::Matrix<double, N, 1>& fallback,
-                                   Bound bound = Bound::kAny) {
-  return v ? vector<N>(*v, bound) : fallback;
-}
-
-Rgb8 color(const Value& v) {
-  std::uint8_t rgb[3] = {0, 0, 0};
-  const std::vector<Value> elements = items(v, 3, "integers 0..255 (r, g, b)");
-  for (size_t i = 0; i < 3; ++i) rgb[i] = static_cast<std::uint8_t>(integer(elements[i], 0, 255));
-  return {rgb[0], rgb[1], rgb[2]};
-}
-Rgb8 color(const std::optional<Value>& v, Rgb8 fallback) { return v ? color(*v) : fallback; }
-
 /// Fails unless `lower` < `upper` (e.g. min_range < max_range), at whichever key the file gives.
 void checkOrder(const Map& m, const char* lower_key, double lower, const char* upper_key, double upper) {
   if (lower < upper) return;

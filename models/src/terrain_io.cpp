@@ -18,21 +18,6 @@ using namespace yaml_check;
 constexpr const char* kFormat = "tactex-scene/2";
 constexpr double kPi = 3.14159265358979323846;
 
-template <int N>
-Eigen::Matrix<double, N, 1> vector(const std::optional<Value>& v, const Eigen::Matrix<double, N, 1>& fallback,
-                                   Bound bound = Bound::kAny) {
-  if (!v) return fallback;
-  const std::vector<double> x = numbers(*v, N, bound);
-  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(x.data());
-}
-
-Rgb8 color(const std::optional<Value>& v, Rgb8 fallback) {
-  if (!v) return fallback;
-  const std::vector<Value> e = items(*v, 3, "integers 0..255 (r, g, b)");
-  return {static_cast<std::uint8_t>(integer(e[0], 0, 255)), static_cast<std::uint8_t>(integer(e[1], 0, 255)),
-          static_cast<std::uint8_t>(integer(e[2], 0, 255))};
-}
-
 /// [lo, hi] with lo <= hi.
 std::pair<double, double> range(const Value& v, Bound bound) {
   const std::vector<double> x = numbers(v, 2, bound);

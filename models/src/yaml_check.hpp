@@ -7,6 +7,9 @@
 // 1.0e-3, .inf, .nan) and must be finite; integers are digits with an optional sign; only true and
 // false are booleans; anything else unquoted is a string.
 
+#include <tactex/models/image.hpp>
+
+#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -104,5 +107,26 @@ class Map {
   Value self_;
   std::vector<Entry> entries_;
 };
+
+// ---- Values shared by the file formats -------------------------------------------------------
+
+template <int N>
+Eigen::Matrix<double, N, 1> vector(const Value& v, Bound bound = Bound::kAny) {
+  const std::vector<double> x = numbers(v, N, bound);
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(x.data());
+}
+template <int N>
+Eigen::Matrix<double, N, 1> vector(const std::optional<Value>& v, const Eigen::Matrix<double, N, 1>& fallback,
+                                   Bound bound = Bound::kAny) {
+  return v ? vector<N>(*v, bound) : fallback;
+}
+
+inline Rgb8 color(const Value& v) {
+  std::uint8_t rgb[3] = {0, 0, 0};
+  const std::vector<Value> elements = items(v, 3, "integers 0..255 (r, g, b)");
+  for (size_t i = 0; i < 3; ++i) rgb[i] = static_cast<std::uint8_t>(integer(elements[i], 0, 255));
+  return {rgb[0], rgb[1], rgb[2]};
+}
+inline Rgb8 color(const std::optional<Value>& v, Rgb8 fallback) { return v ? color(*v) : fallback; }
 
 }  // namespace tactex::yaml_check
