@@ -387,10 +387,13 @@ int main(int argc, char** argv) {
     } else if (*rocks_cmd) {
       if (*rocks_seed_option) rocks.seed = rocks_seed;
       const tactex::RocksSummary r = tactex::runRocks(rocks);
-      std::cout << "rocks: " << r.rocks << " rock(s), " << r.graspable << " graspable; " << r.starts << " starting point(s), "
-                << r.starts_on_rocks << " on a rock; graspable rocks found " << r.graspable_found << "/" << r.graspable
-                << "; features " << r.features_s << " s, selection " << r.selection_s << " s, wall " << r.wall_time_s << " s\n"
-                << "  wrote " << rocks.out << "/ (summary.json, range/, features.png, selection.png)\n";
+      std::cout << "rocks: " << r.rocks << " rock(s), " << r.graspable << " graspable; " << r.starts << " start(s), "
+                << r.detections << " contour(s), " << r.detections_matched << " matched (IoU >= 0.5)\n"
+                << "  detection recall " << r.recall << ", precision " << r.precision << "; contour IoU median "
+                << r.contour_iou_median << "; superquadric size error median " << r.size_error_median
+                << ", centre error median " << r.center_error_median << " m\n"
+                << "  perception " << r.perception_s << " s, wall " << r.wall_time_s << " s\n"
+                << "  wrote " << rocks.out << "/ (summary.json, range/, features.png, selection.png, contours.png, superquadrics.png)\n";
     } else if (*refine_cmd) {
       if (*refine_seed_option) refine.seed = refine_seed;
       printExploreSummary("refine", tactex::runRefine(refine));

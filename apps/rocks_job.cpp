@@ -1,5 +1,6 @@
 #include "rocks_job.hpp"
 
+#include <tactex/experiments/rock_perception.hpp>
 #include <tactex/models/error.hpp>
 #include <tactex/models/image_io.hpp>
 #include <tactex/models/preview.hpp>
@@ -13,7 +14,6 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <set>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -21,11 +21,6 @@ using nlohmann::json;
 namespace tactex {
 
 namespace {
-
-// The gripper's range (rock paper Sec. 6; rocks.md): what a clam-shell gripper can take.
-constexpr double kGraspMinSize = 0.02, kGraspMaxSize = 0.08;  // m
-constexpr double kGraspMaxBurial = 0.3;
-constexpr int kMinVisiblePixels = 20;  // a rock the sensor barely sees is not expected to be found
 
 Image<Rgb8> grey(const RangeImage& image) {
   Image<Rgb8> out(image.width(), image.height());
@@ -66,6 +61,42 @@ Image<Rgb8> selectionPicture(const RangeImage& image, const RangeSensorGeometry&
   return out;
 }
 
+/// Fig. 8: each contour over the intensity image, its region tinted, its start marked.
+Image<Rgb8> contourPicture(const RangeImage& image, const experiments::RockPerceptionResult& r) {
+  Image<Rgb8> out = grey(image);
+  for (size_t k = 0; k < r.detections.size(); ++k) {
+    const Rgb8 c = instanceColor(static_cast<std::uint16_t>(k + 1));
+    tintMask(out, r.detections[k].contour.region, c, 0.35);
+    for (const Eigen::Vector2i& p : r.detections[k].contour.contour) out(p.x(), p.y()) = c;
+    const Eigen::Vector2d s(r.detections[k].start.u, r.detections[k].start.v);
+    drawLine(out, s - Eigen::Vector2d(2, 0), s + Eigen::Vector2d(2, 0), {255, 255, 255}, 1);
+    drawLine(out, s - Eigen::Vector2d(0, 2), s + Eigen::Vector2d(0, 2), {255, 255, 255}, 1);
+  }
+  drawText(out, "contours", 4, 12);
+  return out;
+}
+
+/// Fig. 9: the fitted superquadrics as wireframes over the intensity image.
+Image<Rgb8> superquadricPicture(const RangeImage& image, const RangeSensorGeometry& sensor,
+                                const experiments::RockPerceptionResult& r) {
+  Image<Rgb8> out = grey(image);
+  const Isometry3 T_camera_world = sensor.camera.T_world_camera.inverse();
+  for (size_t k = 0; k < r.detections.size(); ++k) {
+    const solvers::SuperquadricFit& fit = r.detections[k].fit;
+    if (fit.status == solvers::SuperquadricFitStatus::kTooFewPoints || fit.status == solvers::SuperquadricFitStatus::kFailed) continue;
+    const TriangleMesh mesh = makeSuperquadric(fit.superquadric.a, fit.superquadric.e, 10, 16);
+    const Rgb8 c = instanceColor(static_cast<std::uint16_t>(k + 1));
+    const auto pixel = [&](int i) {
+      const Vec3 p = T_camera_world * (fit.superquadric.T_world_sq * mesh.vertices[static_cast<size_t>(i)].cast<double>());
+      return sensor.camera.project(p);
+    };
+    for (const Eigen::Vector3i& t : mesh.triangles)
+      for (int e = 0; e < 3; ++e) drawLine(out, pixel(t[e]), pixel(t[(e + 1) % 3]), c, 1);
+  }
+  drawText(out, "superquadrics", 4, 12);
+  return out;
+}
+
 }  // namespace
 
 std::string RocksOptions::validate() const {
@@ -82,67 +113,86 @@ RocksSummary runRocks(const RocksOptions& options) {
   const sim::RangeSensor sensor(scene);
   const sim::RangeCapture capture = sensor.capture(0);
   // Perception sees the range image and the sensor model only.
-  const perception::RockFeatures features = perception::extractRockFeatures(capture.image, sensor.geometry());
-  const perception::ObjectSelection selection = perception::selectObjects(capture.image, sensor.geometry());
-
+  const experiments::RockPerceptionResult result = experiments::perceiveRocks(capture.image, sensor.geometry());
   // Scoring (ground truth from here on).
+  const experiments::RockPerceptionScores scores = experiments::scoreRockPerception(result, scene, capture.rock_ids);
+
   RocksSummary summary;
   summary.rocks = static_cast<int>(scene.rocks.size());
-  std::vector<int> visible(scene.rocks.size() + 1, 0);
-  for (const std::uint16_t id : capture.rock_ids.data) ++visible[id];
+  summary.graspable = scores.graspable;
+  summary.graspable_detected = scores.graspable_detected;
+  summary.starts = static_cast<int>(result.selection.starts.size());
+  summary.detections = static_cast<int>(result.detections.size());
+  summary.detections_matched = scores.detections_matched;
+  summary.recall = scores.recall;
+  summary.precision = scores.precision;
+  summary.contour_iou_median = scores.contour_iou_median;
+  summary.size_error_median = scores.size_error_median;
+  summary.center_error_median = scores.center_error_median;
+  summary.perception_s = result.seconds_features + result.seconds_selection + result.seconds_contours + result.seconds_fits;
+
   json rocks = json::array();
-  std::set<int> found;
-  json starts = json::array();
-  for (const perception::StartPoint& s : selection.starts) {
-    const int id = capture.rock_ids(s.u, s.v);
-    if (id > 0) ++summary.starts_on_rocks, found.insert(id);
-    starts.push_back({{"pixel", {s.u, s.v}}, {"point_m", {s.point.x(), s.point.y(), s.point.z()}},
-                      {"rock", id > 0 ? json(scene.rocks[static_cast<size_t>(id - 1)].id) : json(nullptr)}});
+  for (const experiments::RockTruthScore& t : scores.rocks) {
+    const Rock& r = scene.rocks[static_cast<size_t>(t.rock)];
+    rocks.push_back({{"id", r.id}, {"size_m", rockSize(r)}, {"height_m", rockHeight(r)}, {"burial", r.burial},
+                     {"visible_pixels", t.visible_pixels}, {"graspable", t.graspable}, {"detection", t.detection}});
   }
-  summary.starts = static_cast<int>(selection.starts.size());
-  for (const Rock& r : scene.rocks) {
-    const double size = rockSize(r);
-    const bool graspable = size >= kGraspMinSize && size <= kGraspMaxSize && r.burial <= kGraspMaxBurial &&
-                           visible[r.mask_value] >= kMinVisiblePixels;
-    const bool has_start = found.count(r.mask_value) > 0;
-    summary.graspable += graspable;
-    summary.graspable_found += graspable && has_start;
-    rocks.push_back({{"id", r.id}, {"size_m", size}, {"height_m", rockHeight(r)}, {"burial", r.burial},
-                     {"visible_pixels", visible[r.mask_value]}, {"graspable", graspable}, {"start_found", has_start}});
+  json detections = json::array();
+  for (size_t k = 0; k < result.detections.size(); ++k) {
+    const experiments::RockDetection& d = result.detections[k];
+    const experiments::DetectionScore& ds = scores.detections[k];
+    const solvers::Superquadric& q = d.fit.superquadric;
+    const Vec3 c = q.T_world_sq.translation();
+    const Eigen::AngleAxisd aa(q.T_world_sq.linear());
+    json j = {{"start", {d.start.u, d.start.v}},
+              {"contour", {{"status", perception::toString(d.contour.status)}, {"iterations", d.contour.iterations},
+                           {"pixels", d.contour.points.size()}}},
+              {"superquadric", {{"status", solvers::toString(d.fit.status)}, {"a_m", {q.a.x(), q.a.y(), q.a.z()}},
+                                {"e", {q.e.x(), q.e.y()}}, {"center_m", {c.x(), c.y(), c.z()}},
+                                {"rotation_axis_angle", {aa.axis().x() * aa.angle(), aa.axis().y() * aa.angle(), aa.axis().z() * aa.angle()}},
+                                {"rms_radial_m", d.fit.rms_radial_distance}, {"iterations", d.fit.iterations}}},
+              {"rock", ds.rock >= 0 ? json(scene.rocks[static_cast<size_t>(ds.rock)].id) : json(nullptr)},
+              {"iou", ds.iou}, {"matched", ds.matched}};
+    if (ds.size_error >= 0.0) j["size_error"] = ds.size_error, j["center_error_m"] = ds.center_error;
+    detections.push_back(j);
   }
   json shadows = json::array();
-  for (const perception::ShadowRegion& r : selection.shadows)
+  for (const perception::ShadowRegion& r : result.selection.shadows)
     shadows.push_back({{"pixels", r.pixels.size()}, {"verdict", perception::toString(r.verdict)},
                        {"implied_height_m", r.implied_height}, {"width_m", r.width},
                        {"A_m", {r.A.x(), r.A.y(), r.A.z()}}, {"B_m", {r.B.x(), r.B.y(), r.B.z()}},
                        {"light", {r.light.x(), r.light.y()}}});
-  summary.features_s = features.seconds;
-  summary.selection_s = selection.seconds;
   size_t feature_pixels[3] = {0, 0, 0};
-  for (const std::uint8_t k : features.kinds.data)
+  for (const std::uint8_t k : result.features.kinds.data)
     for (int b = 0; b < 3; ++b) feature_pixels[b] += (k >> b) & 1;
 
   writeFolderAtomically(options.out, "summary.json", "rocks output", [&](const std::string& staging) {
     const fs::path dir(staging);
     writeRangeImage(capture.image, (dir / "range").string());
     if (options.pictures) {
-      writePngRgb(featurePicture(capture.image, features), (dir / "features.png").string());
-      writePngRgb(selectionPicture(capture.image, sensor.geometry(), selection), (dir / "selection.png").string());
+      writePngRgb(featurePicture(capture.image, result.features), (dir / "features.png").string());
+      writePngRgb(selectionPicture(capture.image, sensor.geometry(), result.selection), (dir / "selection.png").string());
+      writePngRgb(contourPicture(capture.image, result), (dir / "contours.png").string());
+      writePngRgb(superquadricPicture(capture.image, sensor.geometry(), result), (dir / "superquadrics.png").string());
     }
     summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const json j = {
         {"scene", options.scene},
         {"seed", scene.seed},
         {"stage", options.stage},
+        {"detection", {{"recall", scores.recall}, {"precision", scores.precision}, {"graspable", scores.graspable},
+                       {"graspable_detected", scores.graspable_detected}, {"detections", result.detections.size()},
+                       {"matched", scores.detections_matched}}},
+        {"contour_iou_median", scores.contour_iou_median},
+        {"fit", {{"size_error_median", scores.size_error_median}, {"center_error_median_m", scores.center_error_median},
+                 {"error_function", solvers::toString(solvers::SuperquadricFitSettings{}.error)}}},
         {"rocks", rocks},
-        {"features", {{"regions", features.regions.size()}, {"shadow_pixels", feature_pixels[0]},
+        {"detections", detections},
+        {"features", {{"regions", result.features.regions.size()}, {"shadow_pixels", feature_pixels[0]},
                       {"discontinuity_pixels", feature_pixels[1]}, {"normal_pixels", feature_pixels[2]}}},
-        {"selection", {{"shadows", shadows}, {"starts", starts},
-                       {"starts_on_rocks", summary.starts_on_rocks},
-                       {"precision", summary.starts ? static_cast<double>(summary.starts_on_rocks) / summary.starts : 0.0},
-                       {"graspable", summary.graspable}, {"graspable_found", summary.graspable_found},
-                       {"recall", summary.graspable ? static_cast<double>(summary.graspable_found) / summary.graspable : 0.0}}},
-        {"time_split_s", {{"features", summary.features_s}, {"selection", summary.selection_s}}},
+        {"selection", {{"shadows", shadows}, {"starts", result.selection.starts.size()}}},
+        {"time_split_s", {{"features", result.seconds_features}, {"selection", result.seconds_selection},
+                          {"contours", result.seconds_contours}, {"fits", result.seconds_fits}}},
         {"wall_time_s", summary.wall_time_s}};
     writeFileAtomically((dir / "summary.json").string(), [&](std::ostream& out) { out << j.dump(2) << "\n"; }, false);
   });

@@ -1,8 +1,9 @@
 #pragma once
 // tactex rocks --scene S --out D [--seed K] --stage perception (rock sampling issue, part I): one
-// capture of a terrain scene by the paper's range sensor, its features (Sec. 2) and the automatic
-// selection of starting points (Sec. 5); pictures of each step and summary.json, the selection scored
-// against the scene's ground truth. notebooks_docs/rocks.md.
+// capture of a terrain scene by the paper's range sensor, then the perception chain
+// (experiments/rock_perception.hpp): features (Sec. 2), selection (Sec. 5), deformable contours
+// (Sec. 3.1), superquadrics (Sec. 3.2). Writes the paper's pictures and summary.json, scored against
+// the scene's ground truth. notebooks_docs/rocks.md.
 
 #include <cstdint>
 #include <optional>
@@ -20,10 +21,11 @@ struct RocksOptions {
 };
 
 struct RocksSummary {
-  int rocks = 0, graspable = 0;          // in the scene; graspable: 2-8 cm, buried <= 30 %, seen
-  int starts = 0, starts_on_rocks = 0;   // selected starting points, and those on a rock's pixels
-  int graspable_found = 0;               // graspable rocks holding at least one starting point
-  double features_s = 0.0, selection_s = 0.0, wall_time_s = 0.0;
+  int rocks = 0, graspable = 0, graspable_detected = 0;
+  int starts = 0, detections = 0, detections_matched = 0;
+  double recall = 0.0, precision = 0.0, contour_iou_median = 0.0;
+  double size_error_median = 0.0, center_error_median = 0.0;  // fraction, m
+  double perception_s = 0.0, wall_time_s = 0.0;               // features + selection + contours + fits
 };
 
 /// Throws InputError naming the file for a missing or malformed scene; nothing is written then.

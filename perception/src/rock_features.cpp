@@ -33,6 +33,7 @@ std::string RockFeatureSettings::validate() const {
   if (!(smooth_sigma > 0.0) || !(normal_smooth_sigma > 0.0)) return "smoothing sigmas must be positive";
   if (!(normal_angle_deg > 0.0 && normal_angle_deg < 90.0)) return "normal_angle_deg must be in (0, 90)";
   if (min_region_pixels < 1) return "min_region_pixels must be at least 1";
+  if (normal_span < 1) return "normal_span must be at least 1";
   return "";
 }
 
@@ -121,12 +122,22 @@ RockFeatures extractRockFeatures(const RangeImage& image, const RangeSensorGeome
         const float threshold = std::max(static_cast<float>(settings.edge_floor), mean + static_cast<float>(settings.edge_k) * std::sqrt(var));
         if (m > threshold) k |= kDiscontinuityFeature;
       }
-      if (u > 0 && v > 0 && u + 1 < W && v + 1 < H && has_normal.at<float>(v, u) > 0.0f) {
-        const Eigen::Vector3f n0 = normalAt(u, v);
+      // The normals `span` pixels to either side, along the rows and the columns: the two rounds of
+      // smoothing spread a crease over a few pixels, so adjacent pixels alone would miss it.
+      const int h = settings.normal_span;
+      if (u >= h && v >= h && u + h < W && v + h < H && has_normal.at<float>(v, u) > 0.0f) {
+        // Only concave creases (the normals turn towards each other): where an object meets the
+        // terrain (rock paper Sec. 2). A rock's own convex curvature is no boundary.
         float lowest = 1.0f;
-        const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
-        for (int j = 0; j < 4; ++j)
-          if (has_normal.at<float>(v + dv[j], u + du[j]) > 0.0f) lowest = std::min(lowest, n0.dot(normalAt(u + du[j], v + dv[j])));
+        const auto crease = [&](int ua, int va, int ub, int vb) {
+          if (!(has_normal.at<float>(va, ua) > 0.0f && has_normal.at<float>(vb, ub) > 0.0f)) return;
+          const Eigen::Vector3f na = normalAt(ua, va), nb = normalAt(ub, vb);
+          const Eigen::Vector3f pa(Xs.at<float>(va, ua), Ys.at<float>(va, ua), Zs.at<float>(va, ua));
+          const Eigen::Vector3f pb(Xs.at<float>(vb, ub), Ys.at<float>(vb, ub), Zs.at<float>(vb, ub));
+          if ((nb - na).dot(pb - pa) < 0.0f) lowest = std::min(lowest, na.dot(nb));
+        };
+        crease(u - h, v, u + h, v);
+        crease(u, v - h, u, v + h);
         if (lowest < min_dot) k |= kNormalFeature;
       }
       features.at<std::uint8_t>(v, u) = k;

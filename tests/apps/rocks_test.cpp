@@ -29,19 +29,27 @@ TEST(Rocks, ThePerceptionStageWritesTheRangeImagesPicturesAndAScoredSummary) {
   const json s = json::parse(in);
   EXPECT_EQ(s["seed"], 4);
   ASSERT_GE(s["rocks"].size(), 3u);
-  const json& sel = s["selection"];
-  EXPECT_GE(sel["graspable"].get<int>(), 1);
-  // Seed 4 (measured): every starting point on a rock, and every graspable rock found.
-  EXPECT_GE(sel["precision"].get<double>(), 0.8) << sel.dump();
-  EXPECT_GE(sel["recall"].get<double>(), 0.8) << sel.dump();
+  // The keys, fractions and metres.
+  const json& det = s["detection"];
+  EXPECT_GE(det["graspable"].get<int>(), 1);
+  for (const char* k : {"recall", "precision"}) {
+    EXPECT_GE(det[k].get<double>(), 0.0);
+    EXPECT_LE(det[k].get<double>(), 1.0);
+  }
+  // Seed 4 (measured): 5 of 6 graspable rocks detected, 6 of 7 detections matched, IoU median 0.66.
+  EXPECT_GE(det["recall"].get<double>(), 0.8) << det.dump();
+  EXPECT_GE(det["precision"].get<double>(), 0.8) << det.dump();
+  EXPECT_GE(s["contour_iou_median"].get<double>(), 0.6);
+  EXPECT_LT(s["fit"]["center_error_median_m"].get<double>(), 0.015);  // measured 9.8 mm
   EXPECT_GT(s["features"]["shadow_pixels"].get<int>(), 0);
   EXPECT_GT(s["features"]["discontinuity_pixels"].get<int>(), 0);
+  for (const char* f : {"contours.png", "superquadrics.png"}) EXPECT_TRUE(fs::exists(out / f)) << f;
   // The same seed, the same numbers.
   const fs::path again = fs::path(test::scratchFolder("rocks_perception_again")) / "run";
   ASSERT_EQ(tactex("rocks --scene " + scene + " --out " + again.string() + " --seed 4 --no-pictures").exit_code, 0);
   std::ifstream in2(again / "summary.json");
   const json s2 = json::parse(in2);
-  EXPECT_EQ(s2["selection"]["starts"], sel["starts"]);
+  EXPECT_EQ(s2["detections"], s["detections"]);
   EXPECT_EQ(s2["rocks"], s["rocks"]);
 }
 

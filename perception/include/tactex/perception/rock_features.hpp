@@ -24,7 +24,8 @@ struct RockFeatureSettings {
   double edge_floor = 0.002;       // m per pixel: the threshold's lower bound
   double smooth_sigma = 1.0;       // pixels, coordinate images smoothed before the normals
   double normal_smooth_sigma = 1.0;  // pixels, the normals smoothed again
-  double normal_angle_deg = 30.0;  // adjacent normals this far apart make a feature
+  double normal_angle_deg = 30.0;  // normals this far apart across a pixel make a feature
+  int normal_span = 2;             // pixels: the normals compared lie this far to either side
   int min_region_pixels = 4;       // smaller feature regions are dropped as noise
 
   std::string validate() const;

@@ -1,0 +1,85 @@
+#pragma once
+// The rock paper's perception chain on one range image (Sec. 2, 5, 3.1, 3.2): features, automatic
+// selection of starting points, a deformable contour from each, a superquadric fitted to each
+// contour's points; and its scores against a terrain scene's ground truth (read only there).
+
+#include <tactex/models/range_image.hpp>
+#include <tactex/models/terrain.hpp>
+#include <tactex/perception/rock_contour.hpp>
+#include <tactex/perception/rock_features.hpp>
+#include <tactex/perception/rock_selection.hpp>
+#include <tactex/solvers/superquadric_fit.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace tactex::experiments {
+
+struct RockPerceptionSettings {
+  perception::RockFeatureSettings features;
+  perception::ObjectSelectionSettings selection;
+  perception::ContourSettings contour;
+  solvers::SuperquadricFitSettings fit = [] {
+    solvers::SuperquadricFitSettings f;
+    f.max_size = 0.06;  // m: a semi-axis beyond the largest object (R_max 8 cm) is no rock
+    return f;
+  }();
+  int min_region_points = 30;  // contours enclosing fewer measured points are dropped, not fitted
+  int terrain_ring = 4;                   // pixels: the band outside a contour the local terrain is fitted to
+  double min_height_above_terrain = 0.003;  // m: the fit takes the region's points higher than this
+  bool close_at_terrain = true;  // the fit also takes their footprint on the terrain: the exposed part's bottom
+};
+
+struct RockDetection {
+  perception::StartPoint start;
+  perception::ContourResult contour;
+  solvers::SuperquadricFit fit;  // status kTooFewPoints when the region was too small to fit
+};
+
+struct RockPerceptionResult {
+  perception::RockFeatures features;
+  perception::ObjectSelection selection;
+  std::vector<RockDetection> detections;
+  double seconds_features = 0.0, seconds_selection = 0.0, seconds_contours = 0.0, seconds_fits = 0.0;
+};
+
+RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeometry& sensor,
+                                   const RockPerceptionSettings& settings = {});
+
+// ---- Scoring (ground truth) ---------------------------------------------------------------------
+
+/// What the paper's gripper can take (Sec. 6): 2-8 cm, buried by at most 30 % of the height.
+struct GraspableRule {
+  double min_size = 0.02, max_size = 0.08;  // m, largest horizontal extent
+  double max_burial = 0.3;
+  int min_visible_pixels = 20;  // seen enough to be found at all
+};
+
+struct RockTruthScore {
+  int rock = -1;                    // index into scene.rocks
+  int visible_pixels = 0;
+  bool graspable = false;
+  int detection = -1;               // the matched detection (IoU >= 0.5, the best one), or -1
+};
+
+struct DetectionScore {
+  int rock = -1;          // the rock whose visible pixels the region overlaps most, or -1
+  double iou = 0.0;       // region against that rock's visible mask
+  bool matched = false;   // iou >= 0.5
+  double size_error = -1.0;     // mean relative error of 2 a_i against the exposed part's extents along the fitted axes
+  double center_error = -1.0;   // m, fitted centre to the exposed part's centroid
+};
+
+struct RockPerceptionScores {
+  std::vector<RockTruthScore> rocks;
+  std::vector<DetectionScore> detections;
+  int graspable = 0, graspable_detected = 0, detections_matched = 0;
+  double recall = 0.0, precision = 0.0;  // fractions; over graspable rocks / over detections
+  double contour_iou_median = 0.0;       // over detections overlapping a rock
+  double size_error_median = 0.0, center_error_median = 0.0;  // over matched detections with a fit
+};
+
+RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, const TerrainScene& scene,
+                                         const Image<std::uint16_t>& rock_ids, const GraspableRule& rule = {});
+
+}  // namespace tactex::experiments

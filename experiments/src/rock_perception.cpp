@@ -1,0 +1,147 @@
+#include <tactex/experiments/rock_perception.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace tactex::experiments {
+
+namespace {
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+double medianOf(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+/// The rock's surface above the sand (its exposed part): the posed mesh vertices over the sand.
+std::vector<Vec3> exposedPart(const Rock& rock, const Heightfield& sand) {
+  std::vector<Vec3> out;
+  for (const Eigen::Vector3f& v : rock.mesh.vertices) {
+    const Vec3 p = rock.T_world_rock * v.cast<double>();
+    if (p.z() > sand.height(p.x(), p.y())) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeometry& sensor,
+                                   const RockPerceptionSettings& settings) {
+  RockPerceptionResult r;
+  auto t = std::chrono::steady_clock::now();
+  r.features = perception::extractRockFeatures(image, sensor, settings.features);
+  r.seconds_features = since(t);
+  t = std::chrono::steady_clock::now();
+  r.selection = perception::selectObjects(image, sensor, settings.selection);
+  r.seconds_selection = since(t);
+  for (const perception::StartPoint& s : r.selection.starts) {
+    RockDetection d;
+    d.start = s;
+    t = std::chrono::steady_clock::now();
+    d.contour = perception::growContour(image, r.features, sensor, s, settings.contour);
+    r.seconds_contours += since(t);
+    if (d.contour.points.size() < static_cast<size_t>(settings.min_region_points)) continue;
+    t = std::chrono::steady_clock::now();
+    // The superquadric describes the object's exposed part: its measured points above the sand the
+    // contour took in at its edge, closed below by their footprint on the terrain (every second one:
+    // the bottom is a plane, it needs fewer).
+    const perception::TerrainCut cut = perception::cutAtTerrain(image, d.contour, settings.terrain_ring,
+                                                                settings.min_height_above_terrain);
+    std::vector<Vec3> object = cut.above;
+    if (settings.close_at_terrain)
+      for (size_t i = 0; i < cut.footprint.size(); i += 2) object.push_back(cut.footprint[i]);
+    d.fit = solvers::fitSuperquadric(object, settings.fit);
+    r.seconds_fits += since(t);
+    r.detections.push_back(std::move(d));
+  }
+  return r;
+}
+
+RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, const TerrainScene& scene,
+                                         const Image<std::uint16_t>& rock_ids, const GraspableRule& rule) {
+  RockPerceptionScores s;
+  const size_t n_rocks = scene.rocks.size();
+  std::vector<int> visible(n_rocks, 0);
+  std::vector<int> index_of(65536, -1);
+  for (size_t i = 0; i < n_rocks; ++i) index_of[scene.rocks[i].mask_value] = static_cast<int>(i);
+  for (const std::uint16_t id : rock_ids.data)
+    if (id && index_of[id] >= 0) ++visible[static_cast<size_t>(index_of[id])];
+  for (size_t i = 0; i < n_rocks; ++i) {
+    const Rock& r = scene.rocks[i];
+    RockTruthScore t;
+    t.rock = static_cast<int>(i);
+    t.visible_pixels = visible[i];
+    const double size = rockSize(r);
+    t.graspable = size >= rule.min_size && size <= rule.max_size && r.burial <= rule.max_burial &&
+                  visible[i] >= rule.min_visible_pixels;
+    s.rocks.push_back(t);
+  }
+  std::vector<double> ious, size_errors, center_errors;
+  for (size_t k = 0; k < result.detections.size(); ++k) {
+    const RockDetection& d = result.detections[k];
+    std::vector<int> overlap(n_rocks, 0);
+    int area = 0;
+    for (size_t p = 0; p < d.contour.region.data.size(); ++p) {
+      if (!d.contour.region.data[p]) continue;
+      ++area;
+      const int i = index_of[rock_ids.data[p]];
+      if (rock_ids.data[p] && i >= 0) ++overlap[static_cast<size_t>(i)];
+    }
+    DetectionScore ds;
+    const auto best = std::max_element(overlap.begin(), overlap.end());
+    if (best != overlap.end() && *best > 0) {
+      ds.rock = static_cast<int>(best - overlap.begin());
+      ds.iou = static_cast<double>(*best) / static_cast<double>(area + visible[static_cast<size_t>(ds.rock)] - *best);
+      ds.matched = ds.iou >= 0.5;
+      ious.push_back(ds.iou);
+    }
+    if (ds.matched && d.fit.status != solvers::SuperquadricFitStatus::kTooFewPoints &&
+        d.fit.status != solvers::SuperquadricFitStatus::kFailed) {
+      const std::vector<Vec3> exposed = exposedPart(scene.rocks[static_cast<size_t>(ds.rock)], scene.heightfield);
+      if (!exposed.empty()) {
+        const solvers::Superquadric& q = d.fit.superquadric;
+        Vec3 centroid = Vec3::Zero();
+        for (const Vec3& p : exposed) centroid += p;
+        centroid /= static_cast<double>(exposed.size());
+        double error = 0.0;
+        for (int axis = 0; axis < 3; ++axis) {
+          const Vec3 u = q.T_world_sq.linear().col(axis);
+          double lo = 1e9, hi = -1e9;
+          for (const Vec3& p : exposed) lo = std::min(lo, p.dot(u)), hi = std::max(hi, p.dot(u));
+          error += std::abs(2.0 * q.a[axis] - (hi - lo)) / std::max(hi - lo, 1e-6) / 3.0;
+        }
+        ds.size_error = error;
+        ds.center_error = (q.T_world_sq.translation() - centroid).norm();
+        size_errors.push_back(ds.size_error);
+        center_errors.push_back(ds.center_error);
+      }
+    }
+    s.detections.push_back(ds);
+  }
+  // A rock is detected by its best-overlapping matched detection.
+  for (size_t k = 0; k < s.detections.size(); ++k) {
+    const DetectionScore& ds = s.detections[k];
+    if (!ds.matched) continue;
+    ++s.detections_matched;
+    RockTruthScore& t = s.rocks[static_cast<size_t>(ds.rock)];
+    if (t.detection < 0 || s.detections[static_cast<size_t>(t.detection)].iou < ds.iou) t.detection = static_cast<int>(k);
+  }
+  for (const RockTruthScore& t : s.rocks) {
+    s.graspable += t.graspable;
+    s.graspable_detected += t.graspable && t.detection >= 0;
+  }
+  s.recall = s.graspable ? static_cast<double>(s.graspable_detected) / s.graspable : 0.0;
+  s.precision = s.detections.empty() ? 0.0 : static_cast<double>(s.detections_matched) / static_cast<double>(s.detections.size());
+  s.contour_iou_median = medianOf(ious);
+  s.size_error_median = medianOf(size_errors);
+  s.center_error_median = medianOf(center_errors);
+  return s;
+}
+
+}  // namespace tactex::experiments
