@@ -262,6 +262,7 @@ int main(int argc, char** argv) {
   rocks_cmd->add_option("--out", rocks.out, "Output folder (replaced when complete)")->required();
   auto* rocks_seed_option = rocks_cmd->add_option("--seed", rocks_seed, "Seed of the sand, the rocks and the sensor noise (overrides the scene's)");
   rocks_cmd->add_option("--stage", rocks.stage, "How far the cycle goes")->capture_default_str();
+  rocks_cmd->add_option("--terrains", rocks.terrains, "Terrains to run, seeds --seed (or the scene's) upwards; scores pooled")->capture_default_str();
   rocks_cmd->add_flag("!--no-pictures", rocks.pictures, "Do not write the pictures");
 
   auto* sweep_cmd = app.add_subcommand("sweep", "Parameter sweeps: run a sweep file's trials in worker processes, merge them into CSV");
@@ -387,7 +388,7 @@ int main(int argc, char** argv) {
     } else if (*rocks_cmd) {
       if (*rocks_seed_option) rocks.seed = rocks_seed;
       const tactex::RocksSummary r = tactex::runRocks(rocks);
-      std::cout << "rocks: " << r.rocks << " rock(s), " << r.graspable << " graspable; " << r.starts << " start(s), "
+      std::cout << "rocks: " << (rocks.terrains > 1 ? std::to_string(rocks.terrains) + " terrains, " : std::string()) << r.rocks << " rock(s), " << r.graspable << " graspable; " << r.starts << " start(s), "
                 << r.detections << " contour(s), " << r.detections_matched << " matched (IoU >= 0.5)\n"
                 << "  detection recall " << r.recall << ", precision " << r.precision << "; contour IoU median "
                 << r.contour_iou_median << "; superquadric size error median " << r.size_error_median

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -103,11 +104,77 @@ std::string RocksOptions::validate() const {
   if (scene.empty()) return "--scene is required";
   if (out.empty()) return "--out is required";
   if (stage != "perception") return "unknown --stage '" + stage + "' (this build runs: perception)";
+  if (terrains < 1) return "--terrains must be at least 1";
   return "";
 }
 
+namespace {
+
+RocksSummary runTerrain(const RocksOptions& options);
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+/// Several terrains, seeds seed, seed + 1, ...: each in terrains/seed_K/, the pooled scores beside.
+RocksSummary runTerrains(const RocksOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t first = options.seed ? *options.seed : loadTerrainScene(options.scene).seed;
+  RocksSummary pooled;
+  json terrains = json::array();
+  writeFolderAtomically(options.out, "summary.json", "rocks output", [&](const std::string& staging) {
+    for (int k = 0; k < options.terrains; ++k) {
+      RocksOptions one = options;
+      one.terrains = 1;
+      one.seed = first + static_cast<std::uint64_t>(k);
+      one.pictures = options.pictures && k == 0;  // pictures of the first terrain only
+      one.out = (fs::path(staging) / "terrains" / ("seed_" + std::to_string(*one.seed))).string();
+      const RocksSummary r = runTerrain(one);
+      pooled.rocks += r.rocks, pooled.graspable += r.graspable, pooled.graspable_detected += r.graspable_detected;
+      pooled.starts += r.starts, pooled.detections += r.detections, pooled.detections_matched += r.detections_matched;
+      pooled.perception_s += r.perception_s;
+      for (const auto& [from, to] : {std::pair{&r.ious, &pooled.ious}, std::pair{&r.size_errors, &pooled.size_errors},
+                                     std::pair{&r.center_errors, &pooled.center_errors}})
+        to->insert(to->end(), from->begin(), from->end());
+      terrains.push_back({{"seed", *one.seed}, {"rocks", r.rocks}, {"graspable", r.graspable},
+                          {"graspable_detected", r.graspable_detected}, {"detections", r.detections},
+                          {"matched", r.detections_matched}, {"folder", "terrains/seed_" + std::to_string(*one.seed)}});
+    }
+    pooled.recall = pooled.graspable ? static_cast<double>(pooled.graspable_detected) / pooled.graspable : 0.0;
+    pooled.precision = pooled.detections ? static_cast<double>(pooled.detections_matched) / pooled.detections : 0.0;
+    pooled.contour_iou_median = median(pooled.ious);
+    pooled.size_error_median = median(pooled.size_errors);
+    pooled.center_error_median = median(pooled.center_errors);
+    pooled.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const json j = {{"scene", options.scene}, {"seeds", {first, first + static_cast<std::uint64_t>(options.terrains) - 1}},
+                    {"stage", options.stage},
+                    {"detection", {{"recall", pooled.recall}, {"precision", pooled.precision}, {"graspable", pooled.graspable},
+                                   {"graspable_detected", pooled.graspable_detected}, {"detections", pooled.detections},
+                                   {"matched", pooled.detections_matched}}},
+                    {"contour_iou_median", pooled.contour_iou_median},
+                    {"fit", {{"size_error_median", pooled.size_error_median}, {"center_error_median_m", pooled.center_error_median},
+                             {"error_function", solvers::toString(solvers::SuperquadricFitSettings{}.error)}}},
+                    {"terrains", terrains},
+                    {"perception_s", pooled.perception_s},
+                    {"wall_time_s", pooled.wall_time_s}};
+    writeFileAtomically((fs::path(staging) / "summary.json").string(), [&](std::ostream& out) { out << j.dump(2) << "\n"; }, false);
+  });
+  return pooled;
+}
+
+}  // namespace
+
 RocksSummary runRocks(const RocksOptions& options) {
   if (const std::string p = options.validate(); !p.empty()) throw InputError("rocks: " + p);
+  if (options.terrains > 1) return runTerrains(options);
+  return runTerrain(options);
+}
+
+namespace {
+
+RocksSummary runTerrain(const RocksOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const TerrainScene scene = loadTerrainScene(options.scene, options.seed);
   const sim::RangeSensor sensor(scene);
@@ -153,7 +220,12 @@ RocksSummary runRocks(const RocksOptions& options) {
                                 {"rms_radial_m", d.fit.rms_radial_distance}, {"iterations", d.fit.iterations}}},
               {"rock", ds.rock >= 0 ? json(scene.rocks[static_cast<size_t>(ds.rock)].id) : json(nullptr)},
               {"iou", ds.iou}, {"matched", ds.matched}};
-    if (ds.size_error >= 0.0) j["size_error"] = ds.size_error, j["center_error_m"] = ds.center_error;
+    if (ds.rock >= 0) summary.ious.push_back(ds.iou);
+    if (ds.size_error >= 0.0) {
+      j["size_error"] = ds.size_error, j["center_error_m"] = ds.center_error;
+      summary.size_errors.push_back(ds.size_error);
+      summary.center_errors.push_back(ds.center_error);
+    }
     detections.push_back(j);
   }
   json shadows = json::array();
@@ -198,5 +270,7 @@ RocksSummary runRocks(const RocksOptions& options) {
   });
   return summary;
 }
+
+}  // namespace
 
 }  // namespace tactex

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace tactex {
 
@@ -16,6 +17,7 @@ struct RocksOptions {
   std::string out;                    // output folder (replaced when complete)
   std::optional<std::uint64_t> seed;  // overrides the scene's seed (sand, rocks, sensor noise)
   std::string stage = "perception";   // how far the cycle goes
+  int terrains = 1;                   // > 1: that many terrains, seeds seed, seed + 1, ... (pooled scores)
   bool pictures = true;
   std::string validate() const;
 };
@@ -26,9 +28,12 @@ struct RocksSummary {
   double recall = 0.0, precision = 0.0, contour_iou_median = 0.0;
   double size_error_median = 0.0, center_error_median = 0.0;  // fraction, m
   double perception_s = 0.0, wall_time_s = 0.0;               // features + selection + contours + fits
+  // Per detection, for pooling over terrains: IoU (detections on a rock), size and centre errors (matched, fitted).
+  std::vector<double> ious, size_errors, center_errors;
 };
 
-/// Throws InputError naming the file for a missing or malformed scene; nothing is written then.
+/// Throws InputError naming the file for a missing or malformed scene; nothing is written then. With
+/// terrains > 1, D/terrains/seed_K/ holds each terrain's outputs and D/summary.json the pooled scores.
 RocksSummary runRocks(const RocksOptions& options);
 
 }  // namespace tactex

@@ -31,7 +31,7 @@ target_include_directories(tactex_bench_planning PRIVATE ${PROJECT_SOURCE_DIR}/t
 target_link_libraries(tactex_bench_planning PRIVATE tactex::planning tactex_test_fixtures benchmark::benchmark)
 tactex_warnings(tactex_bench_planning)
 
-# Superquadric fit of a rock's visible top (rock paper Sec. 3.2), both error functions.
+# The rock paper's perception: superquadric fits (both error functions) and features + selection + contours.
 add_executable(tactex_bench_rocks bench_rocks.cpp)
-target_link_libraries(tactex_bench_rocks PRIVATE tactex::solvers tactex_test_fixtures benchmark::benchmark)
+target_link_libraries(tactex_bench_rocks PRIVATE tactex::perception tactex::sim tactex_test_fixtures benchmark::benchmark)
 tactex_warnings(tactex_bench_rocks)

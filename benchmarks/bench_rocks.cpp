@@ -1,4 +1,7 @@
-// Superquadric fit of a rock seen from above (rock paper Sec. 3.2, Eq. (5)-(6)), single thread:
+// The rock paper's perception, single thread: the superquadric fit (Sec. 3.2) and, at the end, features
+// + selection + contours on one range image (Sec. 2, 5, 3.1).
+//
+// Superquadric fit of a rock seen from above (rock paper Sec. 3.2, Eq. (5)-(6)):
 //
 //   OMP_NUM_THREADS=1 build/benchmarks/tactex_bench_rocks
 //
@@ -15,6 +18,10 @@
 #include <tactex/solvers/superquadric_fit.hpp>
 
 #include <tactex/models/mesh.hpp>
+#include <tactex/models/terrain_io.hpp>
+#include <tactex/perception/rock_contour.hpp>
+#include <tactex/sim/range_sensor.hpp>
+#include <tactex_test/fixtures.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -92,6 +99,50 @@ BENCHMARK_CAPTURE(BM_FitRock, paper_one_start, kPaper, false, true)->Unit(benchm
 BENCHMARK_CAPTURE(BM_FitRock, solina_bajcsy_one_start, kSolina, false, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FitRock, paper_autodiff, kPaper, true, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FitRock, solina_bajcsy_autodiff, kSolina, true, false)->Unit(benchmark::kMillisecond);
+
+// ---- Features, selection and contours on one range image (the issue's <= 0.3 s per image) --------
+// The default terrain (configs/scenes/rocks.yaml, seed 0: 8 rocks) captured once by the simulated
+// sensor; timed: extractRockFeatures, selectObjects and growContour from every starting point.
+
+const sim::RangeCapture& terrainCapture(RangeSensorGeometry* geometry = nullptr) {
+  static const TerrainScene scene = loadTerrainScene(test::sourcePath("configs/scenes/rocks.yaml"));
+  static const sim::RangeSensor sensor(scene);
+  static const sim::RangeCapture capture = sensor.capture(0);
+  if (geometry) *geometry = sensor.geometry();
+  return capture;
+}
+
+void BM_RockFeatures(benchmark::State& bench) {
+  RangeSensorGeometry g;
+  const sim::RangeCapture& c = terrainCapture(&g);
+  for (auto _ : bench) benchmark::DoNotOptimize(perception::extractRockFeatures(c.image, g).regions.data());
+}
+
+void BM_RockSelection(benchmark::State& bench) {
+  RangeSensorGeometry g;
+  const sim::RangeCapture& c = terrainCapture(&g);
+  size_t starts = 0;
+  for (auto _ : bench) starts = perception::selectObjects(c.image, g).starts.size();
+  bench.counters["starts"] = static_cast<double>(starts);
+}
+
+void BM_RockFeaturesSelectionContours(benchmark::State& bench) {
+  RangeSensorGeometry g;
+  const sim::RangeCapture& c = terrainCapture(&g);
+  size_t pixels = 0, contours = 0;
+  for (auto _ : bench) {
+    const perception::RockFeatures f = perception::extractRockFeatures(c.image, g);
+    const perception::ObjectSelection s = perception::selectObjects(c.image, g);
+    pixels = 0, contours = s.starts.size();
+    for (const perception::StartPoint& p : s.starts) pixels += perception::growContour(c.image, f, g, p).points.size();
+  }
+  bench.counters["contours"] = static_cast<double>(contours);
+  bench.counters["region_pixels"] = static_cast<double>(pixels);
+}
+
+BENCHMARK(BM_RockFeatures)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RockSelection)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RockFeaturesSelectionContours)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -53,6 +53,26 @@ TEST(Rocks, ThePerceptionStageWritesTheRangeImagesPicturesAndAScoredSummary) {
   EXPECT_EQ(s2["rocks"], s["rocks"]);
 }
 
+TEST(Rocks, SeveralTerrainsPoolTheirScores) {
+  const fs::path out = fs::path(test::scratchFolder("rocks_terrains")) / "run";
+  const std::string scene = test::sourcePath("configs/scenes/rocks.yaml");
+  const CommandResult run = tactex("rocks --scene " + scene + " --out " + out.string() + " --seed 3 --terrains 2");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream in(out / "summary.json");
+  const json s = json::parse(in);
+  ASSERT_EQ(s["terrains"].size(), 2u);
+  int graspable = 0, detected = 0;
+  for (const json& t : s["terrains"]) {
+    EXPECT_TRUE(fs::exists(out / t["folder"].get<std::string>() / "summary.json")) << t.dump();
+    graspable += t["graspable"].get<int>(), detected += t["graspable_detected"].get<int>();
+  }
+  EXPECT_EQ(s["seeds"], json::array({3, 4}));
+  EXPECT_EQ(s["detection"]["graspable"].get<int>(), graspable);
+  EXPECT_NEAR(s["detection"]["recall"].get<double>(), static_cast<double>(detected) / graspable, 1e-12);
+  EXPECT_TRUE(fs::exists(out / "terrains/seed_3/contours.png"));   // pictures of the first terrain only
+  EXPECT_FALSE(fs::exists(out / "terrains/seed_4/contours.png"));
+}
+
 TEST(Rocks, BadScenesFailWithOneLineAndWriteNothing) {
   const fs::path dir = test::scratchFolder("rocks_bad");
   test::writeText((dir / "bad.yaml").string(), "format: tactex-scene/2\nterrain: {size: [0.4, 0.4], cell: -1}\n");
