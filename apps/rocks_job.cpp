@@ -67,7 +67,7 @@ Image<Rgb8> contourPicture(const RangeImage& image, const experiments::RockPerce
   Image<Rgb8> out = grey(image);
   for (size_t k = 0; k < r.detections.size(); ++k) {
     const Rgb8 c = instanceColor(static_cast<std::uint16_t>(k + 1));
-    tintMask(out, r.detections[k].contour.region, c, 0.35);
+    tintMask(out, r.detections[k].region, c, 0.35);
     for (const Eigen::Vector2i& p : r.detections[k].contour.contour) out(p.x(), p.y()) = c;
     const Eigen::Vector2d s(r.detections[k].start.u, r.detections[k].start.v);
     drawLine(out, s - Eigen::Vector2d(2, 0), s + Eigen::Vector2d(2, 0), {255, 255, 255}, 1);
@@ -214,6 +214,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
     json j = {{"start", {d.start.u, d.start.v}},
               {"contour", {{"status", perception::toString(d.contour.status)}, {"iterations", d.contour.iterations},
                            {"pixels", d.contour.points.size()}}},
+              {"region_pixels", std::count(d.region.data.begin(), d.region.data.end(), 1)},
               {"superquadric", {{"status", solvers::toString(d.fit.status)}, {"a_m", {q.a.x(), q.a.y(), q.a.z()}},
                                 {"e", {q.e.x(), q.e.y()}}, {"center_m", {c.x(), c.y(), c.z()}},
                                 {"rotation_axis_angle", {aa.axis().x() * aa.angle(), aa.axis().y() * aa.angle(), aa.axis().z() * aa.angle()}},
@@ -223,6 +224,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
     if (ds.rock >= 0) summary.ious.push_back(ds.iou);
     if (ds.size_error >= 0.0) {
       j["size_error"] = ds.size_error, j["center_error_m"] = ds.center_error;
+      j["axis_errors"] = {ds.axis_errors.x(), ds.axis_errors.y(), ds.axis_errors.z()};
       summary.size_errors.push_back(ds.size_error);
       summary.center_errors.push_back(ds.center_error);
     }

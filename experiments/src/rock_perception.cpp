@@ -48,15 +48,28 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
     r.seconds_contours += since(t);
     if (d.contour.points.size() < static_cast<size_t>(settings.min_region_points)) continue;
     t = std::chrono::steady_clock::now();
-    // The superquadric describes the object's exposed part: its measured points above the sand the
-    // contour took in at its edge, closed below by their footprint on the terrain (every second one:
-    // the bottom is a plane, it needs fewer).
+    // The detection: the contour's region cut at the terrain around it, the piece standing above it
+    // that holds the start (the sand and any neighbour the contour took in at its edge left out).
     const perception::TerrainCut cut = perception::cutAtTerrain(image, d.contour, settings.terrain_ring,
                                                                 settings.min_height_above_terrain);
-    std::vector<Vec3> object = cut.above;
-    if (settings.close_at_terrain)
-      for (size_t i = 0; i < cut.footprint.size(); i += 2) object.push_back(cut.footprint[i]);
-    d.fit = solvers::fitSuperquadric(object, settings.fit);
+    perception::ContourResult object = d.contour;
+    if (settings.trim_to_object) {
+      object.region = perception::objectInRegion(image, d.contour, cut, s, 1, settings.min_height_above_terrain);
+      object.points.clear();
+      for (int v = 0; v < image.height(); ++v)
+        for (int u = 0; u < image.width(); ++u)
+          if (object.region(u, v)) object.points.push_back(image.point(u, v).cast<double>());
+    }
+    d.region = object.region;
+    // The superquadric describes the object's exposed part: its measured points above the terrain,
+    // closed below by their footprint on it (every footprint_stride-th one: the bottom is a plane).
+    const perception::TerrainCut object_cut =
+        settings.trim_to_object ? perception::cutAtTerrain(image, object, settings.terrain_ring, settings.min_height_above_terrain) : cut;
+    std::vector<Vec3> points = object_cut.above;
+    if (settings.footprint_stride > 0)
+      for (size_t i = 0; i < object_cut.footprint.size(); i += static_cast<size_t>(settings.footprint_stride))
+        points.push_back(object_cut.footprint[i]);
+    d.fit = solvers::fitSuperquadric(points, settings.fit);
     r.seconds_fits += since(t);
     r.detections.push_back(std::move(d));
   }
@@ -87,8 +100,8 @@ RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, con
     const RockDetection& d = result.detections[k];
     std::vector<int> overlap(n_rocks, 0);
     int area = 0;
-    for (size_t p = 0; p < d.contour.region.data.size(); ++p) {
-      if (!d.contour.region.data[p]) continue;
+    for (size_t p = 0; p < d.region.data.size(); ++p) {
+      if (!d.region.data[p]) continue;
       ++area;
       const int i = index_of[rock_ids.data[p]];
       if (rock_ids.data[p] && i >= 0) ++overlap[static_cast<size_t>(i)];
@@ -114,7 +127,8 @@ RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, con
           const Vec3 u = q.T_world_sq.linear().col(axis);
           double lo = 1e9, hi = -1e9;
           for (const Vec3& p : exposed) lo = std::min(lo, p.dot(u)), hi = std::max(hi, p.dot(u));
-          error += std::abs(2.0 * q.a[axis] - (hi - lo)) / std::max(hi - lo, 1e-6) / 3.0;
+          ds.axis_errors[axis] = (2.0 * q.a[axis] - (hi - lo)) / std::max(hi - lo, 1e-6);
+          error += std::abs(ds.axis_errors[axis]) / 3.0;
         }
         ds.size_error = error;
         ds.center_error = (q.T_world_sq.translation() - centroid).norm();

@@ -263,4 +263,33 @@ TerrainCut cutAtTerrain(const RangeImage& image, const ContourResult& contour, i
   return cut;
 }
 
+Image<std::uint8_t> objectInRegion(const RangeImage& image, const ContourResult& contour, const TerrainCut& cut,
+                                   const StartPoint& start, int margin, double min_height) {
+  if (!cut.has_plane) return contour.region;
+  const int W = image.width(), H = image.height();
+  const Eigen::Vector3d& c = cut.plane;
+  const double nz = Eigen::Vector3d(-c[0], -c[1], 1.0).normalized().z();
+  cv::Mat above(H, W, CV_8U, cv::Scalar(0)), region(H, W, CV_8U, cv::Scalar(0));
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      if (!contour.region(u, v)) continue;
+      region.at<std::uint8_t>(v, u) = 1;
+      const Eigen::Vector3d p = image.point(u, v).cast<double>();
+      if ((p.z() - (c[0] * p.x() + c[1] * p.y() + c[2])) * nz > min_height) above.at<std::uint8_t>(v, u) = 1;
+    }
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(above, labels, stats, centroids, 8, CV_32S);
+  int keep = image.status.contains(start.u, start.v) ? labels.at<int>(start.v, start.u) : 0;
+  if (keep <= 0)
+    for (int l = 1; l < n; ++l)
+      if (keep <= 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(keep, cv::CC_STAT_AREA)) keep = l;
+  Image<std::uint8_t> out(W, H, 0);
+  if (keep <= 0) return out;
+  cv::Mat object = labels == keep, grown;
+  cv::dilate(object, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * margin + 1, 2 * margin + 1)));
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) out(u, v) = grown.at<std::uint8_t>(v, u) && region.at<std::uint8_t>(v, u) ? 1 : 0;
+  return out;
+}
+
 }  // namespace tactex::perception

@@ -20,6 +20,7 @@ std::string ObjectSelectionSettings::validate() const {
   if (!(min_width >= 0.0 && max_width > min_width)) return "need 0 <= min_width < max_width";
   if (min_shadow_pixels < 1) return "min_shadow_pixels must be at least 1";
   if (!(merge_distance >= 0.0)) return "merge_distance must be >= 0";
+  if (start_samples < 1 || !(min_start_height >= 0.0)) return "start_samples must be >= 1 and min_start_height >= 0";
   return "";
 }
 
@@ -149,24 +150,35 @@ ObjectSelection selectObjects(const RangeImage& image, const RangeSensorGeometry
     // D is the nominal radius, but no more than height_to_radius times the occluder's implied
     // height: a small rock's shadow is short, and S must stay inside it (rocks.md).
     const double D = std::min(settings.nominal_distance, settings.height_to_radius * region.implied_height);
-    Vec3 S = region.A;
-    S.head<2>() -= D * l;
-    const Vec3 S_camera = sensor.camera.T_world_camera.inverse() * S;
-    if (!(S_camera.z() > 0.0)) {
-      region.verdict = ShadowVerdict::kNoPixelForStart;
-      continue;
-    }
-    const Vec2 uv = sensor.camera.project(S_camera);
-    const int u0 = static_cast<int>(std::lround(uv.x())), v0 = static_cast<int>(std::lround(uv.y()));
+    const auto nearestMeasured = [&](const Vec3& X, int& best_u, int& best_v) {
+      const Vec3 X_camera = T_camera_world * X;
+      if (!(X_camera.z() > 0.0)) return false;
+      const Vec2 uv = sensor.camera.project(X_camera);
+      const int u0 = static_cast<int>(std::lround(uv.x())), v0 = static_cast<int>(std::lround(uv.y()));
+      double best = std::numeric_limits<double>::infinity();
+      for (int dv = -4; dv <= 4; ++dv)
+        for (int du = -4; du <= 4; ++du) {
+          const int u = u0 + du, v = v0 + dv;
+          if (u < 0 || v < 0 || u >= W || v >= H || !image.valid(u, v)) continue;
+          const double d = du * du + dv * dv;
+          if (d < best) best = d, best_u = u, best_v = v;
+        }
+      return std::isfinite(best);
+    };
+    // S must lie in R, on the occluder: of the points from A to A - D l, the farthest whose measured
+    // point stands min_start_height above the terrain at the shadow's far end B (rocks.md).
     int best_u = -1, best_v = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (int dv = -4; dv <= 4; ++dv)
-      for (int du = -4; du <= 4; ++du) {
-        const int u = u0 + du, v = v0 + dv;
-        if (u < 0 || v < 0 || u >= W || v >= H || !image.valid(u, v)) continue;
-        const double d = du * du + dv * dv;
-        if (d < best) best = d, best_u = u, best_v = v;
+    for (int k = settings.start_samples; k >= 1; --k) {
+      Vec3 S = region.A;
+      S.head<2>() -= (D * k / settings.start_samples) * l;
+      int u = -1, v = -1;
+      if (!nearestMeasured(S, u, v)) continue;
+      if (best_u < 0) best_u = u, best_v = v;  // the plain rule's pixel, if none stands high enough
+      if (static_cast<double>(image.point(u, v).z()) - region.B.z() >= settings.min_start_height) {
+        best_u = u, best_v = v;
+        break;
       }
+    }
     if (best_u < 0) {
       region.verdict = ShadowVerdict::kNoPixelForStart;
       continue;

@@ -78,7 +78,7 @@ TEST(RockContour, EllipseDistanceIsTheEuclideanDistanceNearACircle) {
   EXPECT_NEAR(perception::ellipseDistance(e, Eigen::Vector2d(5 + 10, -3)), 0.0, 1e-12);
 }
 
-TEST(RockContour, TheTerrainCutKeepsTheRockAndClosesItsBottom) {
+TEST(RockContour, TheTerrainCutKeepsTheRockClosesItsBottomAndTrimsTheRegionToIt) {
   test::RockPlacement rock;
   rock.a = Eigen::Vector3d(0.025, 0.02, 0.015);
   const TerrainScene scene = test::flatTerrain({rock});
@@ -109,6 +109,21 @@ TEST(RockContour, TheTerrainCutKeepsTheRockAndClosesItsBottom) {
     EXPECT_NEAR(cut.footprint[i].z(), 0.0, 5e-4);
     EXPECT_DOUBLE_EQ(cut.footprint[i].x(), cut.above[i].x());
   }
+  // The object within the region: the rock's pixels again, the ring of sand gone.
+  perception::StartPoint s;
+  for (int v = 0; v < c.image.height() && s.u == 0; ++v)
+    for (int u = 0; u < c.image.width(); ++u)
+      if (c.rock_ids(u, v) == 1 && c.image.valid(u, v)) {
+        s.u = u, s.v = v;
+        break;
+      }
+  const Image<std::uint8_t> object = perception::objectInRegion(c.image, region, cut, s);
+  int inter = 0, uni = 0;
+  for (size_t i = 0; i < object.data.size(); ++i) {
+    const bool on_rock = c.rock_ids.data[i] == 1 && c.image.status.data[i] == 0;
+    inter += on_rock && object.data[i], uni += on_rock || object.data[i];
+  }
+  EXPECT_GT(static_cast<double>(inter) / uni, 0.85) << inter << " / " << uni;
 }
 
 }  // namespace

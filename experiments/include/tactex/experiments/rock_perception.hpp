@@ -26,13 +26,16 @@ struct RockPerceptionSettings {
   }();
   int min_region_points = 30;  // contours enclosing fewer measured points are dropped, not fitted
   int terrain_ring = 4;                   // pixels: the band outside a contour the local terrain is fitted to
-  double min_height_above_terrain = 0.003;  // m: the fit takes the region's points higher than this
-  bool close_at_terrain = true;  // the fit also takes their footprint on the terrain: the exposed part's bottom
+  double min_height_above_terrain = 0.0015;  // m: the fit takes the region's points higher than this
+  int footprint_stride = 8;  // the fit also takes every this-th point's footprint on the terrain (the exposed
+                             // part's bottom; 0: none)
+  bool trim_to_object = true;    // the detection's region is the contour's part above the terrain (objectInRegion)
 };
 
 struct RockDetection {
   perception::StartPoint start;
   perception::ContourResult contour;
+  Image<std::uint8_t> region;  // the object within the contour's region (perception::objectInRegion): what is scored
   solvers::SuperquadricFit fit;  // status kTooFewPoints when the region was too small to fit
 };
 
@@ -68,6 +71,7 @@ struct DetectionScore {
   bool matched = false;   // iou >= 0.5
   double size_error = -1.0;     // mean relative error of 2 a_i against the exposed part's extents along the fitted axes
   double center_error = -1.0;   // m, fitted centre to the exposed part's centroid
+  Eigen::Vector3d axis_errors{0, 0, 0};  // signed relative error of 2 a_i per fitted axis (size_error: their mean magnitude)
 };
 
 struct RockPerceptionScores {

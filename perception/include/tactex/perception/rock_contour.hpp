@@ -61,6 +61,13 @@ struct TerrainCut {
 };
 TerrainCut cutAtTerrain(const RangeImage& image, const ContourResult& contour, int ring = 4, double min_height = 0.003);
 
+/// The object within a contour's region: the region's pixels standing above the terrain cut's plane
+/// (`cut.above`'s pixels), the connected piece holding `start` (or the largest when the start is
+/// not in one), grown back by `margin` pixels within the region to take in the object's foot. The
+/// region unchanged when the cut has no plane.
+Image<std::uint8_t> objectInRegion(const RangeImage& image, const ContourResult& contour, const TerrainCut& cut,
+                                   const StartPoint& start, int margin = 1, double min_height = 0.003);
+
 /// Grows a contour from `start` over `image`'s features (the sensor model gives the pixel size and
 /// the light's direction for the ordering constraint).
 ContourResult growContour(const RangeImage& image, const RockFeatures& features, const RangeSensorGeometry& sensor,

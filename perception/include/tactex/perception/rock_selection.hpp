@@ -16,12 +16,14 @@ namespace tactex::perception {
 struct ObjectSelectionSettings {
   double nominal_distance = 0.025;  // m, D: the average expected object radius
   double height_to_radius = 0.6;    // D is at most this times the occluder's implied height
-  double min_height = 0.004;        // m, objects implied lower than this cast noise shadows
+  double min_height = 0.002;        // m, objects implied lower than this cast noise shadows
   double max_height = 0.08;         // m, higher ones are too large for the gripper
-  double min_width = 0.008;         // m, the shadow's extent across the light
+  double min_width = 0.005;         // m, the shadow's extent across the light
   double max_width = 0.10;          // m
-  int min_shadow_pixels = 6;        // smaller shadow regions are noise
+  int min_shadow_pixels = 3;        // smaller shadow regions are noise
   double merge_distance = 0.02;     // m, starting points closer than this are one object (larger shadow kept)
+  double min_start_height = 0.003;  // m: S is taken where the measured point stands this far above the
+  int start_samples = 10;           //   terrain at B, the farthest of this many points from A towards A - D l
 
   std::string validate() const;
 };
