@@ -41,6 +41,11 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
   r.selection = perception::selectObjects(image, sensor, settings.selection);
   r.seconds_selection = since(t);
   for (const perception::StartPoint& s : r.selection.starts) {
+    // A start inside an object already extracted adds nothing (the starts come strongest first).
+    if (std::any_of(r.detections.begin(), r.detections.end(), [&](const RockDetection& o) { return o.region(s.u, s.v) != 0; })) {
+      ++r.starts_inside_detections;
+      continue;
+    }
     RockDetection d;
     d.start = s;
     t = std::chrono::steady_clock::now();

@@ -21,6 +21,7 @@ std::string ObjectSelectionSettings::validate() const {
   if (min_shadow_pixels < 1) return "min_shadow_pixels must be at least 1";
   if (!(merge_distance >= 0.0)) return "merge_distance must be >= 0";
   if (start_samples < 1 || !(min_start_height >= 0.0)) return "start_samples must be >= 1 and min_start_height >= 0";
+  if (!(min_jump > 0.0) || min_edge_pixels < 1) return "min_jump must be positive and min_edge_pixels at least 1";
   return "";
 }
 
@@ -36,6 +37,98 @@ const char* toString(ShadowVerdict verdict) {
   }
   return "?";
 }
+
+namespace {
+
+/// Starts from the camera's occluding edges. An edge pixel is a measured pixel with a 4-neighbour
+/// farther from C by min_jump or more. For each 8-connected group of them, the occluder lies on
+/// the near side: S is taken D from the group's mean, away from the far side (in the image), where
+/// the measured point stands min_start_height above the far side's points, as for shadows.
+void addEdgeStarts(const RangeImage& image, const RangeSensorGeometry& sensor, const ObjectSelectionSettings& settings,
+                   ObjectSelection& out) {
+  const int W = image.width(), H = image.height();
+  const Eigen::Vector3f C = sensor.camera.T_world_camera.translation().cast<float>();
+  const float jump = static_cast<float>(settings.min_jump);
+  cv::Mat edge(H, W, CV_8U, cv::Scalar(0));
+  std::vector<Eigen::Vector2f> away(static_cast<size_t>(W) * static_cast<size_t>(H), Eigen::Vector2f::Zero());
+  std::vector<float> far_z(away.size(), 0.0f);
+  const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      if (!image.valid(u, v)) continue;
+      const Eigen::Vector3f p = image.point(u, v);
+      const float r = (p - C).norm();
+      for (int k = 0; k < 4; ++k) {
+        const int uu = u + du[k], vv = v + dv[k];
+        if (uu < 0 || vv < 0 || uu >= W || vv >= H || !image.valid(uu, vv)) continue;
+        const Eigen::Vector3f q = image.point(uu, vv);
+        if ((q - C).norm() - r < jump) continue;
+        edge.at<std::uint8_t>(v, u) = 255;
+        const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
+        away[i] += Eigen::Vector2f(static_cast<float>(du[k]), static_cast<float>(dv[k]));
+        far_z[i] = q.z();
+      }
+    }
+  cv::Mat labels;
+  const int n = cv::connectedComponents(edge, labels, 8, CV_32S);
+  struct Group {
+    Eigen::Vector2d pixel_sum = Eigen::Vector2d::Zero(), away = Eigen::Vector2d::Zero();
+    double near_z = 0.0, far_z = 0.0;
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;  // m, world xy
+    int count = 0;
+  };
+  std::vector<Group> groups(static_cast<size_t>(std::max(0, n - 1)));
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u)
+      if (const int l = labels.at<int>(v, u); l > 0) {
+        Group& g = groups[static_cast<size_t>(l - 1)];
+        const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
+        g.pixel_sum += Eigen::Vector2d(u, v);
+        g.away += away[i].cast<double>();
+        const Eigen::Vector3d p = image.point(u, v).cast<double>();
+        g.near_z += p.z();
+        g.lo = g.lo.cwiseMin(p.head<2>()), g.hi = g.hi.cwiseMax(p.head<2>());
+        g.far_z += far_z[i];
+        ++g.count;
+      }
+  const double fx = sensor.camera.K.fx;
+  const Isometry3 T_camera_world = sensor.camera.T_world_camera.inverse();
+  for (const Group& g : groups) {
+    if (g.count < settings.min_edge_pixels || !(g.away.norm() > 0.0)) continue;
+    ++out.edge_regions;
+    const double height = (g.near_z - g.far_z) / g.count;  // the occluder above what it hides
+    const double width = (g.hi - g.lo).maxCoeff();  // the edge's extent: the occluder's width, as for shadows
+    if (height < settings.min_height || height > settings.max_height || width < settings.min_width || width > settings.max_width)
+      continue;
+    const Eigen::Vector2d mean = g.pixel_sum / g.count, into = -g.away.normalized();
+    // D as for shadows, in pixels at the edge's depth.
+    const int mu = static_cast<int>(std::lround(mean.x())), mv = static_cast<int>(std::lround(mean.y()));
+    if (!image.status.contains(mu, mv)) continue;
+    const Eigen::Vector3f at = image.valid(mu, mv) ? image.point(mu, mv) : Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+    const double depth = at.allFinite() ? (T_camera_world * at.cast<double>()).z() : 1.0;
+    const double D = std::min(settings.nominal_distance, settings.height_to_radius * height) * fx / depth;
+    const double far = g.far_z / g.count;
+    int best_u = -1, best_v = -1;
+    for (int k = settings.start_samples; k >= 1 && best_u < 0; --k) {
+      const Eigen::Vector2d p = mean + (D * k / settings.start_samples) * into;
+      const int u = static_cast<int>(std::lround(p.x())), v = static_cast<int>(std::lround(p.y()));
+      if (!image.status.contains(u, v) || !image.valid(u, v)) continue;
+      if (static_cast<double>(image.point(u, v).z()) - far >= settings.min_start_height) best_u = u, best_v = v;
+    }
+    if (best_u < 0) continue;
+    StartPoint s;
+    s.u = best_u, s.v = best_v;
+    s.point = image.point(best_u, best_v).cast<double>();
+    const bool near = std::any_of(out.starts.begin(), out.starts.end(), [&](const StartPoint& o) {
+      return (o.point - s.point).head<2>().norm() < settings.merge_distance;
+    });
+    if (near) continue;
+    out.starts.push_back(s);
+    ++out.edge_starts;
+  }
+}
+
+}  // namespace
 
 ObjectSelection selectObjects(const RangeImage& image, const RangeSensorGeometry& sensor,
                               const ObjectSelectionSettings& settings) {
@@ -202,6 +295,7 @@ ObjectSelection selectObjects(const RangeImage& image, const RangeSensorGeometry
     }
     out.starts.push_back(c.start);
   }
+  if (settings.occluding_edges) addEdgeStarts(image, sensor, settings, out);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -26,7 +26,10 @@ TEST(RockSelection, TheStartingPointLiesInsideTheOccludingRock) {
       const sim::RangeSensor sensor(scene);
       const sim::RangeCapture c = sensor.capture();
       const perception::ObjectSelection s = perception::selectObjects(c.image, sensor.geometry());
-      ASSERT_EQ(s.starts.size(), 1u) << "size " << size << " yaw " << yaw;
+      // One start from the rock's shadow (first), and any from its occluding edges on it too.
+      ASSERT_GE(s.starts.size(), 1u) << "size " << size << " yaw " << yaw;
+      EXPECT_EQ(s.starts.size() - static_cast<size_t>(s.edge_starts), 1u);
+      for (const perception::StartPoint& q : s.starts) EXPECT_EQ(c.rock_ids(q.u, q.v), 1) << "size " << size << " yaw " << yaw;
       const perception::StartPoint& p = s.starts[0];
       EXPECT_EQ(c.rock_ids(p.u, p.v), 1) << "size " << size << " yaw " << yaw << " at " << p.u << ", " << p.v;
       const perception::ShadowRegion& r = s.shadows[static_cast<size_t>(p.shadow)];

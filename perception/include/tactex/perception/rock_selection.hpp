@@ -24,6 +24,12 @@ struct ObjectSelectionSettings {
   double merge_distance = 0.02;     // m, starting points closer than this are one object (larger shadow kept)
   double min_start_height = 0.003;  // m: S is taken where the measured point stands this far above the
   int start_samples = 10;           //   terrain at B, the farthest of this many points from A towards A - D l
+  // The camera's own occlusions (our addition, rocks.md): where the range jumps between neighbours,
+  // the near side is an occluder, by the same geometry as Fig. 12 with C in place of P. Their starts
+  // come after the shadows' and are dropped near one.
+  bool occluding_edges = true;
+  double min_jump = 0.008;          // m, range step between 4-neighbours that makes an occluding edge
+  int min_edge_pixels = 3;
 
   std::string validate() const;
 };
@@ -43,11 +49,12 @@ struct ShadowRegion {
 struct StartPoint {
   int u = 0, v = 0;                 // pixel of S
   Vec3 point{0, 0, 0};              // m, world: the measured point at that pixel
-  int shadow = -1;                  // index into ObjectSelection::shadows
+  int shadow = -1;                  // index into ObjectSelection::shadows; -1 for an occluding edge's start
 };
 
 struct ObjectSelection {
   std::vector<ShadowRegion> shadows;
+  int edge_regions = 0, edge_starts = 0;  // occluding-edge regions found, and starts they added
   std::vector<StartPoint> starts;
   double seconds = 0.0;
 };
