@@ -41,11 +41,6 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
   r.selection = perception::selectObjects(image, sensor, settings.selection);
   r.seconds_selection = since(t);
   for (const perception::StartPoint& s : r.selection.starts) {
-    // A start inside an object already extracted adds nothing (the starts come strongest first).
-    if (std::any_of(r.detections.begin(), r.detections.end(), [&](const RockDetection& o) { return o.region(s.u, s.v) != 0; })) {
-      ++r.starts_inside_detections;
-      continue;
-    }
     RockDetection d;
     d.start = s;
     t = std::chrono::steady_clock::now();
@@ -76,6 +71,15 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
         points.push_back(object_cut.footprint[i]);
     d.fit = solvers::fitSuperquadric(points, settings.fit);
     r.seconds_fits += since(t);
+    // One object found twice: each start lies in the other's region. The earlier (the stronger
+    // start: shadows first, larger first) is kept.
+    const bool again = std::any_of(r.detections.begin(), r.detections.end(), [&](const RockDetection& o) {
+      return o.region(d.start.u, d.start.v) != 0 && d.region(o.start.u, o.start.v) != 0;
+    });
+    if (again) {
+      ++r.duplicates;
+      continue;
+    }
     r.detections.push_back(std::move(d));
   }
   return r;

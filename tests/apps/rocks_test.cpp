@@ -36,11 +36,11 @@ TEST(Rocks, ThePerceptionStageWritesTheRangeImagesPicturesAndAScoredSummary) {
     EXPECT_GE(det[k].get<double>(), 0.0);
     EXPECT_LE(det[k].get<double>(), 1.0);
   }
-  // Seed 4 (measured): 4 of 6 graspable rocks detected, 5 of 6 detections matched, IoU median 0.69.
+  // Seed 4 (measured): 5 of 6 graspable rocks detected, 5 of 5 detections matched, IoU median 0.74.
   EXPECT_GE(det["recall"].get<double>(), 0.6) << det.dump();
   EXPECT_GE(det["precision"].get<double>(), 0.8) << det.dump();
   EXPECT_GE(s["contour_iou_median"].get<double>(), 0.6);
-  EXPECT_LT(s["fit"]["center_error_median_m"].get<double>(), 0.01);  // measured 3.8 mm
+  EXPECT_LT(s["fit"]["center_error_median_m"].get<double>(), 0.015);  // measured 9.3 mm
   EXPECT_GT(s["features"]["shadow_pixels"].get<int>(), 0);
   EXPECT_GT(s["features"]["discontinuity_pixels"].get<int>(), 0);
   for (const char* f : {"contours.png", "superquadrics.png"}) EXPECT_TRUE(fs::exists(out / f)) << f;

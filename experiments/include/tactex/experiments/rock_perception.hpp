@@ -43,7 +43,7 @@ struct RockPerceptionResult {
   perception::RockFeatures features;
   perception::ObjectSelection selection;
   std::vector<RockDetection> detections;
-  int starts_inside_detections = 0;  // starts skipped: they fell inside an earlier detection's region
+  int duplicates = 0;  // detections dropped as an earlier one's object: each start inside the other's region
   double seconds_features = 0.0, seconds_selection = 0.0, seconds_contours = 0.0, seconds_fits = 0.0;
 };
 

@@ -16,7 +16,7 @@
 namespace tactex::perception {
 
 struct ContourSettings {
-  double max_radius = 0.045;  // m, R_max of Eq. (1)-(2): the largest expected object radius (8 cm rocks, S off centre)
+  double max_radius = 0.052;  // m, R_max of Eq. (1)-(2): the largest expected object radius (8 cm rocks, S off centre)
   int directions = 16;            // feature search directions, spread over +-90 deg about the normal
   double K = 0.4;                 // Eq. (4): how far from its ellipse the contour may stray (share of its size)
   double center_onset = 0.5;      // sigma_center starts pulling at this share of R_max
