@@ -85,14 +85,28 @@ Image<Rgb8> superquadricPicture(const RangeImage& image, const RangeSensorGeomet
   for (size_t k = 0; k < r.detections.size(); ++k) {
     const solvers::SuperquadricFit& fit = r.detections[k].fit;
     if (fit.status == solvers::SuperquadricFitStatus::kTooFewPoints || fit.status == solvers::SuperquadricFitStatus::kFailed) continue;
-    const TriangleMesh mesh = makeSuperquadric(fit.superquadric.a, fit.superquadric.e, 10, 16);
+    // Parallels and meridians of the parametric surface (rock paper Sec. 3.2, makeSuperquadric's).
+    const solvers::Superquadric& q = fit.superquadric;
     const Rgb8 c = instanceColor(static_cast<std::uint16_t>(k + 1));
-    const auto pixel = [&](int i) {
-      const Vec3 p = T_camera_world * (fit.superquadric.T_world_sq * mesh.vertices[static_cast<size_t>(i)].cast<double>());
-      return sensor.camera.project(p);
+    const auto spow = [](double x, double e) { return std::copysign(std::pow(std::abs(x), e), x); };
+    const auto pixel = [&](double eta, double omega) {
+      const double ce = spow(std::cos(eta), q.e[0]);
+      const Vec3 p(q.a.x() * ce * spow(std::cos(omega), q.e[1]), q.a.y() * ce * spow(std::sin(omega), q.e[1]),
+                   q.a.z() * spow(std::sin(eta), q.e[0]));
+      return sensor.camera.project(T_camera_world * (q.T_world_sq * p));
     };
-    for (const Eigen::Vector3i& t : mesh.triangles)
-      for (int e = 0; e < 3; ++e) drawLine(out, pixel(t[e]), pixel(t[(e + 1) % 3]), c, 1);
+    constexpr double kPi = 3.14159265358979323846;
+    constexpr int kSamples = 32;
+    for (int i = 1; i < 6; ++i) {  // parallels
+      const double eta = -kPi / 2 + kPi * i / 6;
+      for (int j = 0; j < kSamples; ++j)
+        drawLine(out, pixel(eta, 2 * kPi * j / kSamples), pixel(eta, 2 * kPi * (j + 1) / kSamples), c, 1);
+    }
+    for (int i = 0; i < 8; ++i) {  // meridians
+      const double omega = 2 * kPi * i / 8;
+      for (int j = 0; j < kSamples; ++j)
+        drawLine(out, pixel(-kPi / 2 + kPi * j / kSamples, omega), pixel(-kPi / 2 + kPi * (j + 1) / kSamples, omega), c, 1);
+    }
   }
   drawText(out, "superquadrics", 4, 12);
   return out;
