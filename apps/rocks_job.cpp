@@ -169,7 +169,7 @@ RocksSummary runTerrains(const RocksOptions& options) {
                                    {"matched", pooled.detections_matched}}},
                     {"contour_iou_median", pooled.contour_iou_median},
                     {"fit", {{"size_error_median", pooled.size_error_median}, {"center_error_median_m", pooled.center_error_median},
-                             {"error_function", solvers::toString(solvers::SuperquadricFitSettings{}.error)}}},
+                             {"error_function", solvers::toString(experiments::RockPerceptionSettings{}.fit.error)}}},
                     {"terrains", terrains},
                     {"perception_s", pooled.perception_s},
                     {"wall_time_s", pooled.wall_time_s}};
@@ -273,7 +273,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
                        {"matched", scores.detections_matched}}},
         {"contour_iou_median", scores.contour_iou_median},
         {"fit", {{"size_error_median", scores.size_error_median}, {"center_error_median_m", scores.center_error_median},
-                 {"error_function", solvers::toString(solvers::SuperquadricFitSettings{}.error)}}},
+                 {"error_function", solvers::toString(experiments::RockPerceptionSettings{}.fit.error)}}},
         {"rocks", rocks},
         {"detections", detections},
         {"features", {{"regions", result.features.regions.size()}, {"shadow_pixels", feature_pixels[0]},
