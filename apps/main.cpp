@@ -262,6 +262,7 @@ int main(int argc, char** argv) {
   rocks_cmd->add_option("--out", rocks.out, "Output folder (replaced when complete)")->required();
   auto* rocks_seed_option = rocks_cmd->add_option("--seed", rocks_seed, "Seed of the sand, the rocks and the sensor noise (overrides the scene's)");
   rocks_cmd->add_option("--stage", rocks.stage, "How far the cycle goes")->capture_default_str();
+  rocks_cmd->add_option("--model", rocks.model, "superquadric, or surface: deformable surfaces too (Sec. 4)")->capture_default_str();
   rocks_cmd->add_option("--terrains", rocks.terrains, "Terrains to run, seeds --seed (or the scene's) upwards; scores pooled")->capture_default_str();
   rocks_cmd->add_flag("!--no-pictures", rocks.pictures, "Do not write the pictures");
 
@@ -392,9 +393,12 @@ int main(int argc, char** argv) {
                 << r.detections << " contour(s), " << r.detections_matched << " matched (IoU >= 0.5)\n"
                 << "  detection recall " << r.recall << ", precision " << r.precision << "; contour IoU median "
                 << r.contour_iou_median << "; superquadric size error median " << r.size_error_median
-                << ", centre error median " << r.center_error_median << " m\n"
+                << ", centre error median " << r.center_error_median << " m"
+                << (r.surface_distance_median >= 0.0 ? "; deformable surface distance median " + std::to_string(r.surface_distance_median) + " m" : std::string())
+                << "\n"
                 << "  perception " << r.perception_s << " s, wall " << r.wall_time_s << " s\n"
-                << "  wrote " << rocks.out << "/ (summary.json, range/, features.png, selection.png, contours.png, superquadrics.png)\n";
+                << "  wrote " << rocks.out << "/ (summary.json, range/, features.png, selection.png, contours.png, superquadrics.png"
+                << (rocks.model == "surface" ? ", surfaces.png" : "") << ")\n";
     } else if (*refine_cmd) {
       if (*refine_seed_option) refine.seed = refine_seed;
       printExploreSummary("refine", tactex::runRefine(refine));

@@ -112,6 +112,32 @@ Image<Rgb8> superquadricPicture(const RangeImage& image, const RangeSensorGeomet
   return out;
 }
 
+/// Fig. 11: each deformable surface's snapshots (initial, t0 / 2, t0, final) as wireframes, left to right.
+Image<Rgb8> surfacePicture(const RangeImage& image, const RangeSensorGeometry& sensor, const experiments::RockPerceptionResult& r) {
+  const Isometry3 T_camera_world = sensor.camera.T_world_camera.inverse();
+  std::vector<Image<Rgb8>> panels;
+  size_t stages = 0;
+  for (const experiments::RockDetection& d : r.detections) stages = std::max(stages, d.surface.snapshots.size());
+  for (size_t k = 0; k < std::max<size_t>(1, stages); ++k) {
+    Image<Rgb8> out = grey(image);
+    for (size_t i = 0; i < r.detections.size(); ++i) {
+      const auto& snapshots = r.detections[i].surface.snapshots;
+      const TriangleMesh* mesh = k < snapshots.size() ? &snapshots[k] : nullptr;
+      if (!mesh && k + 1 == stages && r.detections[i].surface.status != perception::DeformableSurfaceStatus::kNoData)
+        mesh = &r.detections[i].surface.mesh;
+      if (!mesh) continue;
+      const Rgb8 c = instanceColor(static_cast<std::uint16_t>(i + 1));
+      const auto pixel = [&](int v) { return sensor.camera.project(T_camera_world * mesh->vertices[static_cast<size_t>(v)].cast<double>()); };
+      for (const Eigen::Vector3i& t : mesh->triangles)
+        for (int e = 0; e < 3; ++e)
+          if (t[e] < t[(e + 1) % 3]) drawLine(out, pixel(t[e]), pixel(t[(e + 1) % 3]), c, 1);
+    }
+    drawText(out, "surfaces " + std::to_string(k), 4, 12);
+    panels.push_back(std::move(out));
+  }
+  return sideBySide(panels);
+}
+
 }  // namespace
 
 std::string RocksOptions::validate() const {
@@ -119,6 +145,7 @@ std::string RocksOptions::validate() const {
   if (out.empty()) return "--out is required";
   if (stage != "perception") return "unknown --stage '" + stage + "' (this build runs: perception)";
   if (terrains < 1) return "--terrains must be at least 1";
+  if (model != "superquadric" && model != "surface") return "unknown --model '" + model + "' (superquadric, surface)";
   return "";
 }
 
@@ -150,7 +177,8 @@ RocksSummary runTerrains(const RocksOptions& options) {
       pooled.starts += r.starts, pooled.detections += r.detections, pooled.detections_matched += r.detections_matched;
       pooled.perception_s += r.perception_s;
       for (const auto& [from, to] : {std::pair{&r.ious, &pooled.ious}, std::pair{&r.size_errors, &pooled.size_errors},
-                                     std::pair{&r.center_errors, &pooled.center_errors}})
+                                     std::pair{&r.center_errors, &pooled.center_errors},
+                                     std::pair{&r.surface_distances, &pooled.surface_distances}})
         to->insert(to->end(), from->begin(), from->end());
       terrains.push_back({{"seed", *one.seed}, {"rocks", r.rocks}, {"graspable", r.graspable},
                           {"graspable_detected", r.graspable_detected}, {"detections", r.detections},
@@ -161,6 +189,7 @@ RocksSummary runTerrains(const RocksOptions& options) {
     pooled.contour_iou_median = median(pooled.ious);
     pooled.size_error_median = median(pooled.size_errors);
     pooled.center_error_median = median(pooled.center_errors);
+    pooled.surface_distance_median = pooled.surface_distances.empty() ? -1.0 : median(pooled.surface_distances);
     pooled.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const json j = {{"scene", options.scene}, {"seeds", {first, first + static_cast<std::uint64_t>(options.terrains) - 1}},
                     {"stage", options.stage},
@@ -168,6 +197,8 @@ RocksSummary runTerrains(const RocksOptions& options) {
                                    {"graspable_detected", pooled.graspable_detected}, {"detections", pooled.detections},
                                    {"matched", pooled.detections_matched}}},
                     {"contour_iou_median", pooled.contour_iou_median},
+                    {"model", options.model},
+                    {"surface_distance_median_m", pooled.surface_distance_median >= 0.0 ? json(pooled.surface_distance_median) : json(nullptr)},
                     {"fit", {{"size_error_median", pooled.size_error_median}, {"center_error_median_m", pooled.center_error_median},
                              {"error_function", solvers::toString(experiments::RockPerceptionSettings{}.fit.error)}}},
                     {"terrains", terrains},
@@ -194,7 +225,9 @@ RocksSummary runTerrain(const RocksOptions& options) {
   const sim::RangeSensor sensor(scene);
   const sim::RangeCapture capture = sensor.capture(0);
   // Perception sees the range image and the sensor model only.
-  const experiments::RockPerceptionResult result = experiments::perceiveRocks(capture.image, sensor.geometry());
+  experiments::RockPerceptionSettings settings;
+  settings.surfaces = options.model == "surface";
+  const experiments::RockPerceptionResult result = experiments::perceiveRocks(capture.image, sensor.geometry(), settings);
   // Scoring (ground truth from here on).
   const experiments::RockPerceptionScores scores = experiments::scoreRockPerception(result, scene, capture.rock_ids);
 
@@ -210,7 +243,9 @@ RocksSummary runTerrain(const RocksOptions& options) {
   summary.contour_iou_median = scores.contour_iou_median;
   summary.size_error_median = scores.size_error_median;
   summary.center_error_median = scores.center_error_median;
-  summary.perception_s = result.seconds_features + result.seconds_selection + result.seconds_contours + result.seconds_fits;
+  summary.perception_s = result.seconds_features + result.seconds_selection + result.seconds_contours + result.seconds_fits +
+                         result.seconds_surfaces;
+  summary.surface_distance_median = scores.surface_distance_median;
 
   json rocks = json::array();
   for (const experiments::RockTruthScore& t : scores.rocks) {
@@ -236,6 +271,16 @@ RocksSummary runTerrain(const RocksOptions& options) {
               {"rock", ds.rock >= 0 ? json(scene.rocks[static_cast<size_t>(ds.rock)].id) : json(nullptr)},
               {"iou", ds.iou}, {"matched", ds.matched}};
     if (ds.rock >= 0) summary.ious.push_back(ds.iou);
+    if (d.surface.status != perception::DeformableSurfaceStatus::kNoData) {
+      const Vec3& m = d.surface.center_of_mass;
+      j["surface"] = {{"iterations", d.surface.iterations}, {"volume_m3", d.surface.volume},
+                      {"center_of_mass_m", {m.x(), m.y(), m.z()}},
+                      {"main_axis", {d.surface.main_axis.x(), d.surface.main_axis.y(), d.surface.main_axis.z()}}};
+      if (ds.surface_distance >= 0.0) {
+        j["surface_distance_m"] = ds.surface_distance;
+        summary.surface_distances.push_back(ds.surface_distance);
+      }
+    }
     if (ds.size_error >= 0.0) {
       j["size_error"] = ds.size_error, j["center_error_m"] = ds.center_error;
       j["axis_errors"] = {ds.axis_errors.x(), ds.axis_errors.y(), ds.axis_errors.z()};
@@ -262,6 +307,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
       writePngRgb(selectionPicture(capture.image, sensor.geometry(), result.selection), (dir / "selection.png").string());
       writePngRgb(contourPicture(capture.image, result), (dir / "contours.png").string());
       writePngRgb(superquadricPicture(capture.image, sensor.geometry(), result), (dir / "superquadrics.png").string());
+      if (settings.surfaces) writePngRgb(surfacePicture(capture.image, sensor.geometry(), result), (dir / "surfaces.png").string());
     }
     summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const json j = {
@@ -272,6 +318,8 @@ RocksSummary runTerrain(const RocksOptions& options) {
                        {"graspable_detected", scores.graspable_detected}, {"detections", result.detections.size()},
                        {"matched", scores.detections_matched}}},
         {"contour_iou_median", scores.contour_iou_median},
+        {"model", options.model},
+        {"surface_distance_median_m", scores.surface_distance_median >= 0.0 ? json(scores.surface_distance_median) : json(nullptr)},
         {"fit", {{"size_error_median", scores.size_error_median}, {"center_error_median_m", scores.center_error_median},
                  {"error_function", solvers::toString(experiments::RockPerceptionSettings{}.fit.error)}}},
         {"rocks", rocks},

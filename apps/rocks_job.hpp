@@ -18,6 +18,7 @@ struct RocksOptions {
   std::optional<std::uint64_t> seed;  // overrides the scene's seed (sand, rocks, sensor noise)
   std::string stage = "perception";   // how far the cycle goes
   int terrains = 1;                   // > 1: that many terrains, seeds seed, seed + 1, ... (pooled scores)
+  std::string model = "superquadric";  // or surface: deformable surfaces too (rock paper Sec. 4)
   bool pictures = true;
   std::string validate() const;
 };
@@ -29,7 +30,8 @@ struct RocksSummary {
   double size_error_median = 0.0, center_error_median = 0.0;  // fraction, m
   double perception_s = 0.0, wall_time_s = 0.0;               // features + selection + contours + fits
   // Per detection, for pooling over terrains: IoU (detections on a rock), size and centre errors (matched, fitted).
-  std::vector<double> ious, size_errors, center_errors;
+  std::vector<double> ious, size_errors, center_errors, surface_distances;
+  double surface_distance_median = -1.0;  // m (-1: no surfaces)
 };
 
 /// Throws InputError naming the file for a missing or malformed scene; nothing is written then. With

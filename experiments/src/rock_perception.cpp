@@ -29,6 +29,22 @@ std::vector<Vec3> exposedPart(const Rock& rock, const Heightfield& sand) {
   return out;
 }
 
+/// The measured points of a region and of a `ring`-pixel band of terrain around it.
+std::vector<Vec3> surfacePoints(const RangeImage& image, const Image<std::uint8_t>& region, int ring) {
+  std::vector<Vec3> out;
+  const int W = image.width(), H = image.height();
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      if (!image.valid(u, v)) continue;
+      bool near = false;
+      for (int dv = -ring; dv <= ring && !near; ++dv)
+        for (int du = -ring; du <= ring && !near; ++du)
+          near = region.contains(u + du, v + dv) && region(u + du, v + dv);
+      if (near) out.push_back(image.point(u, v).cast<double>());
+    }
+  return out;
+}
+
 }  // namespace
 
 RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeometry& sensor,
@@ -40,6 +56,11 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
   t = std::chrono::steady_clock::now();
   r.selection = perception::selectObjects(image, sensor, settings.selection);
   r.seconds_selection = since(t);
+  if (settings.surfaces) {
+    t = std::chrono::steady_clock::now();
+    r.skeleton = perception::skeletonizeFeatures(image, r.features, settings.skeleton);
+    r.seconds_surfaces += since(t);
+  }
   for (const perception::StartPoint& s : r.selection.starts) {
     RockDetection d;
     d.start = s;
@@ -71,6 +92,13 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
         points.push_back(object_cut.footprint[i]);
     d.fit = solvers::fitSuperquadric(points, settings.fit);
     r.seconds_fits += since(t);
+    if (settings.surfaces && d.fit.status != solvers::SuperquadricFitStatus::kTooFewPoints &&
+        d.fit.status != solvers::SuperquadricFitStatus::kFailed) {
+      t = std::chrono::steady_clock::now();
+      d.surface = perception::fitDeformableSurface(surfacePoints(image, d.region, settings.surface_ring), r.skeleton.polylines,
+                                                   d.fit.superquadric.T_world_sq.translation(), settings.surface);
+      r.seconds_surfaces += since(t);
+    }
     // One object found twice: each start lies in the other's region. The earlier (the stronger
     // start: shadows first, larger first) is kept.
     const bool again = std::any_of(r.detections.begin(), r.detections.end(), [&](const RockDetection& o) {
@@ -104,7 +132,7 @@ RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, con
                   visible[i] >= rule.min_visible_pixels;
     s.rocks.push_back(t);
   }
-  std::vector<double> ious, size_errors, center_errors;
+  std::vector<double> ious, size_errors, center_errors, surface_distances;
   for (size_t k = 0; k < result.detections.size(); ++k) {
     const RockDetection& d = result.detections[k];
     std::vector<int> overlap(n_rocks, 0);
@@ -140,6 +168,15 @@ RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, con
           error += std::abs(ds.axis_errors[axis]) / 3.0;
         }
         ds.size_error = error;
+        if (d.surface.status != perception::DeformableSurfaceStatus::kNoData) {
+          const Rock& rock = scene.rocks[static_cast<size_t>(ds.rock)];
+          TriangleMesh truth = rock.mesh;
+          for (Eigen::Vector3f& v : truth.vertices) v = (rock.T_world_rock * v.cast<double>()).cast<float>();
+          const Vec3 c = rock.T_world_rock.translation();
+          ds.surface_distance = perception::meanVertexDistanceToMesh(d.surface.mesh, truth, scene.heightfield.height(c.x(), c.y()));
+          if (std::isfinite(ds.surface_distance)) surface_distances.push_back(ds.surface_distance);
+          else ds.surface_distance = -1.0;  // no vertex above the sand
+        }
         ds.center_error = (q.T_world_sq.translation() - centroid).norm();
         size_errors.push_back(ds.size_error);
         center_errors.push_back(ds.center_error);
@@ -164,6 +201,7 @@ RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, con
   s.contour_iou_median = medianOf(ious);
   s.size_error_median = medianOf(size_errors);
   s.center_error_median = medianOf(center_errors);
+  if (!surface_distances.empty()) s.surface_distance_median = medianOf(surface_distances);
   return s;
 }
 

@@ -73,6 +73,23 @@ TEST(Rocks, SeveralTerrainsPoolTheirScores) {
   EXPECT_FALSE(fs::exists(out / "terrains/seed_4/contours.png"));
 }
 
+TEST(Rocks, TheSurfaceModelAddsDeformableSurfacesScoredAgainstTheTrueRocks) {
+  const fs::path out = fs::path(test::scratchFolder("rocks_surface")) / "run";
+  const CommandResult run =
+      tactex("rocks --scene " + test::sourcePath("configs/scenes/rocks.yaml") + " --out " + out.string() + " --model surface");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(fs::exists(out / "surfaces.png"));
+  std::ifstream in(out / "summary.json");
+  const json s = json::parse(in);
+  EXPECT_EQ(s["model"], "surface");
+  ASSERT_TRUE(s["surface_distance_median_m"].is_number()) << s["surface_distance_median_m"];
+  EXPECT_LT(s["surface_distance_median_m"].get<double>(), 0.004);  // measured 0.89 mm (seed 0)
+  int with_surface = 0;
+  for (const json& d : s["detections"]) with_surface += d.contains("surface");
+  EXPECT_GE(with_surface, 1);
+  EXPECT_EQ(tactex("rocks --scene " + test::sourcePath("configs/scenes/rocks.yaml") + " --out " + out.string() + "2 --model mesh").exit_code, 2);
+}
+
 TEST(Rocks, BadScenesFailWithOneLineAndWriteNothing) {
   const fs::path dir = test::scratchFolder("rocks_bad");
   test::writeText((dir / "bad.yaml").string(), "format: tactex-scene/2\nterrain: {size: [0.4, 0.4], cell: -1}\n");

@@ -5,6 +5,8 @@
 
 #include <tactex/models/range_image.hpp>
 #include <tactex/models/terrain.hpp>
+#include <tactex/perception/deformable_surface.hpp>
+#include <tactex/perception/feature_skeleton.hpp>
 #include <tactex/perception/rock_contour.hpp>
 #include <tactex/perception/rock_features.hpp>
 #include <tactex/perception/rock_selection.hpp>
@@ -29,7 +31,13 @@ struct RockPerceptionSettings {
   double min_height_above_terrain = 0.0015;  // m: the fit takes the region's points higher than this
   int footprint_stride = 8;  // the fit also takes every this-th point's footprint on the terrain (the exposed
                              // part's bottom; 0: none)
-  bool trim_to_object = true;    // the detection's region is the contour's part above the terrain (objectInRegion)
+  bool trim_to_object = true;
+  // Deformable surfaces (Sec. 4): from each detection's points and a band of terrain around it, the
+  // feature skeletons' polylines, started at the fitted superquadric's centre.
+  bool surfaces = false;
+  perception::DeformableSurfaceSettings surface;
+  perception::SkeletonSettings skeleton;
+  int surface_ring = 3;  // pixels of terrain around the detection the surface also sees    // the detection's region is the contour's part above the terrain (objectInRegion)
 };
 
 struct RockDetection {
@@ -37,14 +45,16 @@ struct RockDetection {
   perception::ContourResult contour;
   Image<std::uint8_t> region;  // the object within the contour's region (perception::objectInRegion): what is scored
   solvers::SuperquadricFit fit;  // status kTooFewPoints when the region was too small to fit
+  perception::DeformableSurfaceResult surface;  // status kNoData unless settings.surfaces
 };
 
 struct RockPerceptionResult {
   perception::RockFeatures features;
   perception::ObjectSelection selection;
+  perception::FeatureSkeleton skeleton;  // computed with settings.surfaces
   std::vector<RockDetection> detections;
   int duplicates = 0;  // detections dropped as an earlier one's object: each start inside the other's region
-  double seconds_features = 0.0, seconds_selection = 0.0, seconds_contours = 0.0, seconds_fits = 0.0;
+  double seconds_features = 0.0, seconds_selection = 0.0, seconds_contours = 0.0, seconds_fits = 0.0, seconds_surfaces = 0.0;
 };
 
 RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeometry& sensor,
@@ -72,6 +82,7 @@ struct DetectionScore {
   bool matched = false;   // iou >= 0.5
   double size_error = -1.0;     // mean relative error of 2 a_i against the exposed part's extents along the fitted axes
   double center_error = -1.0;   // m, fitted centre to the exposed part's centroid
+  double surface_distance = -1.0;  // m, mean distance of the deformable surface's vertices above the sand to the true rock
   Eigen::Vector3d axis_errors{0, 0, 0};  // signed relative error of 2 a_i per fitted axis (size_error: their mean magnitude)
 };
 
@@ -82,6 +93,7 @@ struct RockPerceptionScores {
   double recall = 0.0, precision = 0.0;  // fractions; over graspable rocks / over detections
   double contour_iou_median = 0.0;       // over detections overlapping a rock
   double size_error_median = 0.0, center_error_median = 0.0;  // over matched detections with a fit
+  double surface_distance_median = -1.0;  // m, over matched detections with a surface (-1: none)
 };
 
 RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, const TerrainScene& scene,
