@@ -397,8 +397,13 @@ int main(int argc, char** argv) {
                 << (r.surface_distance_median >= 0.0 ? "; deformable surface distance median " + std::to_string(r.surface_distance_median) + " m" : std::string())
                 << "\n"
                 << "  perception " << r.perception_s << " s, wall " << r.wall_time_s << " s\n"
-                << "  wrote " << rocks.out << "/ (summary.json, range/, features.png, selection.png, contours.png, superquadrics.png"
-                << (rocks.model == "surface" ? ", surfaces.png" : "") << ")\n";
+                << "  wrote " << rocks.out << "/ (summary.json"
+                << (rocks.terrains > 1 ? ", terrains/seed_K/ with each terrain's range/ and summary.json" : ", range/")
+                << (rocks.pictures ? std::string(rocks.terrains > 1 ? "; pictures of the first terrain: " : ", ") +
+                                         "features.png, selection.png, contours.png, superquadrics.png" +
+                                         (rocks.model == "surface" ? ", surfaces.png" : "")
+                                   : std::string())
+                << ")\n";
     } else if (*refine_cmd) {
       if (*refine_seed_option) refine.seed = refine_seed;
       printExploreSummary("refine", tactex::runRefine(refine));
