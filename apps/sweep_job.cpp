@@ -3,6 +3,7 @@
 #include "capture_job.hpp"
 #include "explore_job.hpp"
 #include "push_test_job.hpp"
+#include "rocks_job.hpp"
 
 #include <tactex/experiments/sweep.hpp>
 #include <tactex/models/error.hpp>
@@ -256,7 +257,17 @@ void runSweepTrial(const std::string& spec_path, const std::string& out, const s
   if (it == all.end()) throw InputError(spec_path, "no trial " + id);
   const experiments::TrialInputs in = experiments::trialInputs(spec, *it, trialContext());
   const fs::path tdir = fs::path(out) / "trials" / id;
-  if (spec.command == "push-test") {  // planning and execution alone: the configuration's planner
+  if (spec.command == "rocks") {  // the terrain with the trial's values, written beside its run
+    const fs::path scene = tdir / "scene.yaml";
+    writeFileAtomically(scene.string(), [&](std::ostream& o) { o << in.terrain_yaml << "\n"; }, false);
+    RocksOptions options;
+    options.scene = scene.string();
+    options.out = (tdir / "run").string();
+    options.seed = in.settings.seed;
+    options.model = spec.model;
+    options.pictures = false;
+    runRocks(options);
+  } else if (spec.command == "push-test") {  // planning and execution alone: the configuration's planner
     PushTestOptions options;
     options.out = (tdir / "run").string();
     options.pushes = spec.pushes;

@@ -3,6 +3,7 @@
 #include <tactex/models/error.hpp>
 #include <tactex/models/scene_generator.hpp>
 #include <tactex/models/scene_io.hpp>
+#include <tactex/models/terrain_io.hpp>
 
 #include <yaml-cpp/yaml.h>
 
@@ -148,10 +149,15 @@ SweepSpec parseSweep(const std::string& yaml_text, const std::string& name, cons
           spec.pushes = n;
           continue;
         }
+        if (k == "model") {
+          spec.model = bv.Scalar();
+          if (spec.model != "superquadric" && spec.model != "surface") fail(name, bv, "base.model", "expected superquadric or surface");
+          continue;
+        }
         if (k == "scene") spec.scene = path(bv.Scalar());
         else if (k == "config") spec.config = path(bv.Scalar());
         else if (k == "command") spec.command = bv.Scalar();
-        else fail(name, bv, "base." + k, "unknown key (scene, config, command, generator, pushes)");
+        else fail(name, bv, "base." + k, "unknown key (scene, config, command, generator, pushes, model)");
       }
     } else if (key == "parameters") {
       if (!v.IsMap()) fail(name, v, "parameters", "expected a map of dotted keys to lists of values");
@@ -188,8 +194,15 @@ SweepSpec parseSweep(const std::string& yaml_text, const std::string& name, cons
       fail(name, v, key, "unknown key (base, parameters, mode, repetitions, seed)");
     }
   }
-  if (spec.command != "explore" && spec.command != "push-test")
-    throw InputError(name, "base.command: '" + spec.command + "' cannot be swept yet (explore, push-test)");
+  if (spec.command != "explore" && spec.command != "push-test" && spec.command != "rocks")
+    throw InputError(name, "base.command: '" + spec.command + "' cannot be swept yet (explore, push-test, rocks)");
+  if (spec.command == "rocks") {  // a terrain scene and its seed: no configuration, no table-top generator
+    if (spec.scene.empty()) throw InputError(name, "base.scene: rocks needs a terrain scene (tactex-scene/2)");
+    if (!spec.config.empty() || !spec.generator.empty())
+      throw InputError(name, "base: rocks takes no config or generator (the terrain scene's rocks.generate draws the rocks)");
+    for (const SweepParameter& p : spec.parameters)
+      if (p.key.rfind("scene.", 0) != 0) throw InputError(name, "parameters." + p.key + ": rocks sweeps change scene. keys only");
+  }
   if (spec.mode == SweepSpec::Mode::kList)
     for (const SweepParameter& p : spec.parameters)
       if (p.values.size() != spec.parameters.front().values.size())
@@ -268,6 +281,15 @@ TrialInputs trialInputs(const SweepSpec& spec, const Trial& trial, const TrialCo
   }
   TrialInputs in;
   const std::string where = spec.source + " (trial " + trial.key + ")";
+  if (spec.command == "rocks") {
+    YAML::Emitter text;
+    text << scene;
+    in.terrain_yaml = text.c_str();
+    in.scene_name = spec.scene + " [" + trial.key + "]";
+    in.settings.seed = trial.seed;
+    (void)parseTerrainScene(in.terrain_yaml, where, trial.seed);  // every value checked before the trial runs
+    return in;
+  }
   const std::string scene_dir = spec.scene.empty() ? "." : fs::path(spec.scene).parent_path().string();
   in.scene_name = (spec.scene.empty() ? std::string("tabletop.yaml (embedded)") : spec.scene) + " [" + trial.key + "]";
   YAML::Emitter scene_text, config_text;

@@ -66,6 +66,26 @@ TEST(Sweep, TrialsRunInWorkersAndMergeIntoTables) {
   }
 }
 
+TEST(Sweep, ARockSweepRunsTheRockPerceptionAndMergesItsScores) {
+  const fs::path dir = test::scratchFolder("sweep_rocks");
+  const fs::path spec = dir / "rocks.yaml";
+  test::writeText(spec.string(), "base: {scene: " + test::sourcePath("configs/scenes/rocks.yaml") +
+                                     ", command: rocks}\nparameters: {scene.range_sensor.noise: [0.0003]}\nrepetitions: 2\nseed: 1\n");
+  ASSERT_EQ(tactex("sweep run " + spec.string() + " --out " + (dir / "out").string() + " --jobs 2").exit_code, 0);
+  ASSERT_EQ(tactex("sweep merge " + (dir / "out").string()).exit_code, 0);
+  const test::CsvTable results = test::readCsvTable(dir / "out" / "results.csv");
+  ASSERT_EQ(results.rows.size(), 2u);
+  for (const auto& row : results.rows) {
+    EXPECT_EQ(row.at("status"), "ok");
+    EXPECT_EQ(row.at("scene.range_sensor.noise"), "0.0003");
+    const double recall = std::stod(row.at("detection.recall"));
+    EXPECT_GE(recall, 0.0);
+    EXPECT_LE(recall, 1.0);
+    EXPECT_FALSE(row.at("contour_iou_median").empty());
+  }
+  EXPECT_NE(results.rows[0].at("seed"), results.rows[1].at("seed"));  // two terrains
+}
+
 TEST(Sweep, ATimedOutTrialIsRecordedAndTheSweepGoesOn) {
   const fs::path dir = test::scratchFolder("sweep_timeout");
   const fs::path spec = sweepFile(dir);

@@ -3,6 +3,7 @@
 
 #include <tactex/experiments/sweep.hpp>
 #include <tactex/models/error.hpp>
+#include <tactex/models/terrain_io.hpp>
 
 #include <tactex_test/fixtures.hpp>
 
@@ -81,7 +82,7 @@ TEST(Sweep, BadSweepsAreOneLineErrors) {
   EXPECT_NE(errorOf("parameters: {config.planner.xi1: []}\n").find("expected a non-empty list"), std::string::npos);
   EXPECT_NE(errorOf("parameters: {planner.xi1: [1]}\n").find("must start with config., scene. or generator."), std::string::npos);
   EXPECT_NE(errorOf("parameters: {generator.num_objects: [1]}\n").find("the sweep has no base.generator"), std::string::npos);
-  EXPECT_NE(errorOf("base: {command: rocks}\n").find("cannot be swept yet"), std::string::npos);
+  EXPECT_NE(errorOf("base: {command: inspect}\n").find("cannot be swept yet (explore, push-test, rocks)"), std::string::npos);
   EXPECT_NE(errorOf("base: {command: push-test, pushes: 0}\n").find("base.pushes: expected an integer >= 1"), std::string::npos);
   EXPECT_EQ(parseSweep("base: {command: push-test, pushes: 4}\n", "s.yaml", ".").pushes, 4);
   EXPECT_NE(errorOf("repetitions: 0\n").find("repetitions: expected an integer >= 1"), std::string::npos);
@@ -122,6 +123,29 @@ TEST(Sweep, AGeneratorDrawsEachTrialsObjectsFromItsSeed) {
   const SweepSpec unknown = parseSweep("base: {scene: " + kScene + ", generator: {count: 3}}\n", "sweep.yaml", TACTEX_SOURCE_DIR);
   EXPECT_NE(test::inputError([&] { trialInputs(unknown, sweepTrials(unknown).front(), {}); }).find("generator.count: unknown key"),
             std::string::npos);
+}
+
+TEST(Sweep, ARockSweepChangesTheTerrainSceneAndItsSeed) {
+  const std::string terrain = test::sourcePath("configs/scenes/rocks.yaml");
+  const SweepSpec s = parseSweep("base: {scene: " + terrain + ", command: rocks, model: surface}\n"
+                                 "parameters: {scene.range_sensor.noise: [0.0, 0.001]}\nrepetitions: 2\n",
+                                 "sweep.yaml", TACTEX_SOURCE_DIR);
+  EXPECT_EQ(s.model, "surface");
+  const std::vector<Trial> trials = sweepTrials(s);
+  ASSERT_EQ(trials.size(), 4u);
+  const TrialInputs in = trialInputs(s, trials.back(), {});
+  EXPECT_EQ(in.settings.seed, trials.back().seed);
+  const TerrainScene scene = parseTerrainScene(in.terrain_yaml, "trial", in.settings.seed);
+  EXPECT_DOUBLE_EQ(scene.sensor.noise, std::stod(trials.back().values.front().second));
+  const auto bad = [&](const std::string& yaml) { return test::inputError([&] { parseSweep(yaml, "sweep.yaml", TACTEX_SOURCE_DIR); }); };
+  EXPECT_NE(bad("base: {command: rocks}\n").find("rocks needs a terrain scene"), std::string::npos);
+  EXPECT_NE(bad("base: {scene: " + terrain + ", command: rocks}\nparameters: {config.seed: [1]}\n").find("scene. keys only"),
+            std::string::npos);
+  EXPECT_NE(bad("base: {scene: " + terrain + ", command: rocks, model: mesh}\n").find("superquadric or surface"), std::string::npos);
+  // A value the terrain reader refuses fails the trial's inputs, naming the key.
+  const SweepSpec wrong = parseSweep("base: {scene: " + terrain + ", command: rocks}\nparameters: {scene.terrain.cell: [-1]}\n",
+                                     "sweep.yaml", TACTEX_SOURCE_DIR);
+  EXPECT_NE(test::inputError([&] { trialInputs(wrong, sweepTrials(wrong).front(), {}); }).find("terrain.cell"), std::string::npos);
 }
 
 TEST(Sweep, TheShippedSweepsReadAndEveryTrialFits) {

@@ -39,8 +39,10 @@ struct SweepSpec {
   std::string source;          // the sweep file (for messages)
   std::string scene;           // absolute path; "" = the embedded default scene
   std::string config;          // absolute path; "" = the built-in defaults
-  std::string command = "explore";  // or push-test (planning and execution with oracle models)
+  std::string command = "explore";  // or push-test (planning and execution with oracle models), or rocks
+                                    // (a terrain scene's rock perception, notebooks_docs/rocks.md)
   int pushes = 3;              // push-test: planned pushes per movable object (base.pushes)
+  std::string model = "superquadric";  // rocks: superquadric or surface (base.model)
   std::string generator;       // base.generator as YAML ("" none): keys of SceneGeneratorSettings,
                                // objects_from: [procedural, ycb] (ycb: TACTEX_DATA_DIR/objects/ycb)
   std::vector<SweepParameter> parameters;  // in file order
@@ -82,9 +84,11 @@ struct TrialContext {
 /// Throws InputError naming the sweep, the trial and the problem when a value does not fit
 /// (unknown key, wrong type: the strict scene, configuration and generator readers decide).
 struct TrialInputs {
-  Scene scene;
+  Scene scene;              // explore, push-test
   std::string scene_name;
   ExploreSettings settings;
+  std::string terrain_yaml;  // rocks: the terrain scene with the trial's values, checked by the
+                             // terrain reader; the trial's seed is settings.seed
 };
 TrialInputs trialInputs(const SweepSpec& spec, const Trial& trial, const TrialContext& context);
 
