@@ -4,6 +4,7 @@
 #include <tactex/models/error.hpp>
 #include <tactex/models/image_io.hpp>
 #include <tactex/models/preview.hpp>
+#include <tactex/models/statistics.hpp>
 #include <tactex/models/terrain_io.hpp>
 #include <tactex/perception/rock_features.hpp>
 #include <tactex/perception/rock_selection.hpp>
@@ -153,11 +154,6 @@ namespace {
 
 RocksSummary runTerrain(const RocksOptions& options);
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 /// Several terrains, seeds seed, seed + 1, ...: each in terrains/seed_K/, the pooled scores beside.
 RocksSummary runTerrains(const RocksOptions& options) {

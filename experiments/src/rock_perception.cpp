@@ -1,4 +1,5 @@
 #include <tactex/experiments/rock_perception.hpp>
+#include <tactex/models/statistics.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -12,12 +13,6 @@ double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-double medianOf(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 /// The rock's surface above the sand (its exposed part): the posed mesh vertices over the sand.
 std::vector<Vec3> exposedPart(const Rock& rock, const Heightfield& sand) {
@@ -198,10 +193,10 @@ RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, con
   }
   s.recall = s.graspable ? static_cast<double>(s.graspable_detected) / s.graspable : 0.0;
   s.precision = s.detections.empty() ? 0.0 : static_cast<double>(s.detections_matched) / static_cast<double>(s.detections.size());
-  s.contour_iou_median = medianOf(ious);
-  s.size_error_median = medianOf(size_errors);
-  s.center_error_median = medianOf(center_errors);
-  if (!surface_distances.empty()) s.surface_distance_median = medianOf(surface_distances);
+  s.contour_iou_median = median(ious);
+  s.size_error_median = median(size_errors);
+  s.center_error_median = median(center_errors);
+  if (!surface_distances.empty()) s.surface_distance_median = median(surface_distances);
   return s;
 }
 

@@ -91,8 +91,8 @@ struct RockPerceptionScores {
   std::vector<DetectionScore> detections;
   int graspable = 0, graspable_detected = 0, detections_matched = 0;
   double recall = 0.0, precision = 0.0;  // fractions; over graspable rocks / over detections
-  double contour_iou_median = 0.0;       // over detections overlapping a rock
-  double size_error_median = 0.0, center_error_median = 0.0;  // over matched detections with a fit
+  double contour_iou_median = 0.0;       // over detections overlapping a rock (NaN: none)
+  double size_error_median = 0.0, center_error_median = 0.0;  // over matched detections with a fit (NaN: none)
   double surface_distance_median = -1.0;  // m, over matched detections with a surface (-1: none)
 };
 
