@@ -1,0 +1,411 @@
+#include <tactex/sim/grasp_world.hpp>
+
+#include <tactex/models/mesh.hpp>
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+#include <utility>
+#include <stdexcept>
+
+namespace tactex::sim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kGravity = 9.81;
+constexpr double kLiftGain = 2000.0;   // N/m of the lift actuator
+constexpr double kJawOvershoot = 0.1;  // rad the jaw targets lie past the closed joint limit
+constexpr double kJawArmature = 0.002;  // kg m^2 added to each hinge (keeps the light jaws stable)
+
+// Collision bits: a pair collides when (contype1 & conaffinity2) || (contype2 & conaffinity1).
+// Sand, jaws and supports only collide with rocks; rocks with everything.
+constexpr int kSandBit = 1, kJawBit = 2, kSupportBit = 4, kRockBit = 8;
+constexpr int kRockAffinity = kSandBit | kJawBit | kSupportBit | kRockBit;
+
+std::string vec(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << std::setprecision(9) << v.x() << ' ' << v.y() << ' ' << v.z();
+  return s.str();
+}
+
+/// MJCF quaternions are (w, x, y, z).
+std::string quat(const Mat3& R) {
+  const Eigen::Quaterniond q(R);
+  std::ostringstream s;
+  s << std::setprecision(12) << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
+  return s.str();
+}
+
+std::string points(const std::vector<Eigen::Vector3d>& ps) {
+  std::ostringstream s;
+  s << std::setprecision(8);
+  for (const auto& p : ps) s << p.x() << ' ' << p.y() << ' ' << p.z() << ' ';
+  return s.str();
+}
+
+std::string rockBody(size_t i) { return "rock_" + std::to_string(i); }
+const char* kLiftJoint = "lift";
+const char* kJawJoints[2] = {"jaw_pos", "jaw_neg"};  // jaw +y, jaw -y
+
+/// The closed jaw +y (the shell part of the half ball y >= 0, gripper frame) as convex pieces: the
+/// corners of each band x sector patch at the inner and outer radius. Pole at +y.
+std::vector<std::vector<Eigen::Vector3d>> shellPieces(const GraspExecutionSettings& s) {
+  const double ro = s.jaw_radius, ri = s.jaw_radius - s.jaw_thickness;
+  auto dir = [](double psi, double chi) {
+    return Eigen::Vector3d(std::sin(psi) * std::cos(chi), std::cos(psi), std::sin(psi) * std::sin(chi));
+  };
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  for (int b = 0; b < s.shell_bands; ++b) {
+    const double psi0 = 0.5 * kPi * b / s.shell_bands, psi1 = 0.5 * kPi * (b + 1) / s.shell_bands;
+    for (int k = 0; k < s.shell_sectors; ++k) {
+      const double chi0 = 2 * kPi * k / s.shell_sectors, chi1 = 2 * kPi * (k + 1) / s.shell_sectors;
+      std::vector<Eigen::Vector3d> dirs;
+      if (b == 0) dirs.push_back(Eigen::Vector3d::UnitY());
+      else {
+        dirs.push_back(dir(psi0, chi0));
+        dirs.push_back(dir(psi0, chi1));
+      }
+      dirs.push_back(dir(psi1, chi0));
+      dirs.push_back(dir(psi1, chi1));
+      // The patch's middle at the outer radius: the piece bulges out like the shell.
+      dirs.push_back(dir(0.5 * (psi0 + psi1), 0.5 * (chi0 + chi1)));
+      std::vector<Eigen::Vector3d> piece;
+      for (size_t d = 0; d < dirs.size(); ++d) {
+        piece.push_back(ro * dirs[d]);
+        if (d + 1 < dirs.size()) piece.push_back(ri * dirs[d]);
+      }
+      out.push_back(piece);
+    }
+  }
+  return out;
+}
+
+/// The sand's lowest height and its height range (at least 0.1 mm: MuJoCo needs a positive size).
+std::pair<double, double> sandRange(const Heightfield& hf) {
+  const auto [lo, hi] = std::minmax_element(hf.z.begin(), hf.z.end());
+  return {static_cast<double>(*lo), std::max(1e-4, static_cast<double>(*hi) - static_cast<double>(*lo))};
+}
+
+/// Fills the loaded model's sand hfield with the heightfield.
+void sandElevation(mjModel* M, const Heightfield& hf) {
+  const int id = mj_name2id(M, mjOBJ_HFIELD, "sand");
+  if (id < 0 || M->hfield_nrow[id] != hf.ny || M->hfield_ncol[id] != hf.nx)
+    throw std::logic_error("grasp model: the sand hfield does not match the heightfield");
+  const auto [zmin, range] = sandRange(hf);
+  float* data = M->hfield_data + M->hfield_adr[id];
+  for (int j = 0; j < hf.ny; ++j)
+    for (int i = 0; i < hf.nx; ++i)
+      data[j * hf.nx + i] = static_cast<float>((static_cast<double>(hf.at(i, j)) - zmin) / range);
+}
+
+double totalGripperMass(const GraspExecutionSettings& s) { return s.gripper_mass + 2 * s.jaw_mass; }
+
+Eigen::Vector3d bodyCom(const mjData* d, int body) {
+  return {d->xipos[3 * body], d->xipos[3 * body + 1], d->xipos[3 * body + 2]};
+}
+
+struct MjModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct MjDataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+
+}  // namespace
+
+const char* toString(GraspExecutionResult::Status status) {
+  switch (status) {
+    case GraspExecutionResult::kLifted: return "lifted";
+    case GraspExecutionResult::kDropped: return "dropped";
+    case GraspExecutionResult::kMissed: return "missed";
+    case GraspExecutionResult::kFailed: return "failed";
+  }
+  return "?";
+}
+
+std::string GraspExecutionSettings::validate() const {
+  auto finite = [](double v) { return std::isfinite(v); };
+  for (double v : {jaw_radius, open_angle, lift, hold, jaw_torque, lift_force, timestep, jaw_thickness, gripper_mass,
+                   jaw_mass, jaw_friction, settle_time, close_time, lift_speed, success_fraction})
+    if (!finite(v)) return "every setting must be finite";
+  if (!(jaw_radius > 0.0)) return "jaw_radius must be positive";
+  if (!(open_angle > 0.0 && open_angle < kPi)) return "open_angle must be in (0, pi) rad";
+  if (!(lift > 0.0)) return "lift must be positive";
+  if (!(hold >= 0.0 && settle_time >= 0.0)) return "hold and settle_time must be >= 0";
+  if (!(close_time > 0.0 && lift_speed > 0.0)) return "close_time and lift_speed must be positive";
+  if (!(timestep > 0.0 && timestep <= 0.01)) return "timestep must be in (0, 0.01] s";
+  if (!(jaw_thickness > 0.0 && jaw_thickness < jaw_radius)) return "jaw_thickness must be in (0, jaw_radius)";
+  if (!(shell_bands >= 1 && shell_sectors >= 4)) return "shell_bands must be >= 1 and shell_sectors >= 4";
+  if (!(gripper_mass > 0.0 && jaw_mass > 0.0)) return "masses must be positive";
+  if (!(jaw_torque > 0.0)) return "jaw_torque must be positive";
+  if (!(lift_force > totalGripperMass(*this) * kGravity))
+    return "lift_force must exceed the gripper's weight (gripper_mass + 2 jaw_mass) g";
+  if (!(jaw_friction > 0.0)) return "jaw_friction must be positive";
+  if (!(success_fraction > 0.0 && success_fraction <= 1.0)) return "success_fraction must be in (0, 1]";
+  return "";
+}
+
+std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_gripper, const GraspExecutionSettings& s) {
+  if (const std::string problem = s.validate(); !problem.empty())
+    throw std::invalid_argument("GraspExecutionSettings: " + problem);
+  const Heightfield& hf = scene.heightfield;
+  if (hf.nx < 2 || hf.ny < 2 || hf.z.size() != static_cast<size_t>(hf.nx) * static_cast<size_t>(hf.ny) ||
+      !(hf.cell > 0.0))
+    throw std::invalid_argument("executeClamshellGrasp: the scene has no usable heightfield");
+
+  std::ostringstream x;
+  x << std::setprecision(9);
+  x << "<mujoco model=\"tactex_grasp\">\n"
+    << "  <option timestep=\"" << s.timestep
+    << "\" cone=\"elliptic\" impratio=\"10\" iterations=\"30\" tolerance=\"1e-8\" gravity=\"0 0 " << -kGravity
+    << "\"><flag multiccd=\"enable\"/></option>\n"
+    << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
+    << "  <size njmax=\"3000\" nconmax=\"1000\" nstack=\"2000000\"/>\n"
+    << "  <default><geom condim=\"3\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\"/></default>\n"
+    << "  <asset>\n";
+
+  // The sand: MuJoCo 2.2.2 reads hfield elevations from files only, so the model declares the grid
+  // and sandElevation() fills mjModel::hfield_data after loading (heights in [0, 1] times size[2]
+  // above the geom; row r at y = -size[1] + r 2 size[1] / (nrow - 1), column c likewise in x).
+  const auto [zmin, range] = sandRange(hf);
+  const double sx = 0.5 * (hf.nx - 1) * hf.cell, sy = 0.5 * (hf.ny - 1) * hf.cell;
+  x << "    <hfield name=\"sand\" nrow=\"" << hf.ny << "\" ncol=\"" << hf.nx << "\" size=\"" << sx << ' ' << sy << ' '
+    << range << " 0.05\"/>\n";
+
+  for (size_t i = 0; i < scene.rocks.size(); ++i) {
+    std::vector<Eigen::Vector3d> vs;
+    for (const auto& v : scene.rocks[i].mesh.vertices) vs.push_back(v.cast<double>());
+    x << "    <mesh name=\"" << rockBody(i) << "\" vertex=\"" << points(vs) << "\"/>\n";
+  }
+  const auto pieces = shellPieces(s);
+  for (int side = 0; side < 2; ++side)
+    for (size_t k = 0; k < pieces.size(); ++k) {
+      std::vector<Eigen::Vector3d> ps = pieces[k];
+      if (side == 1)
+        for (auto& p : ps) p.y() = -p.y();
+      x << "    <mesh name=\"" << kJawJoints[side] << '_' << k << "\" vertex=\"" << points(ps) << "\"/>\n";
+    }
+  x << "  </asset>\n  <worldbody>\n";
+
+  const double friction = scene.terrain.friction;
+  // The sand is a geom of the world body: MuJoCo 2.2.2's broadphase pairs every body with the world
+  // and with any other static body holding a plane or hfield, and has room for each pair once only.
+  x << "    <geom name=\"sand\" type=\"hfield\" hfield=\"sand\" pos=\"" << vec({hf.x0 + sx, hf.y0 + sy, zmin})
+    << "\" contype=\"" << kSandBit << "\" conaffinity=\"0\" friction=\"" << friction << " 0.005 0.0001\"/>\n"
+    << "    <geom name=\"floor\" type=\"plane\" size=\"5 5 0.1\" pos=\"0 0 " << zmin - 0.5 << "\" contype=\"" << kSandBit
+    << "\" conaffinity=\"0\"/>\n";
+  bool any_buried = false;
+  for (const Rock& r : scene.rocks) any_buried |= r.burial > 0.0;
+  if (any_buried) x << "    <body name=\"supports\">\n";
+
+  // The hidden supports of the buried rocks: static boxes in a body of their own (buried rocks do
+  // not collide with the world body, the sand).
+  for (size_t i = 0; i < scene.rocks.size(); ++i) {
+    const Rock& r = scene.rocks[i];
+    if (r.burial > 0.0) {
+      const Aabb b = bounds(transformed(r.mesh, r.T_world_rock));
+      const Eigen::Vector3d half(0.3 * b.extent().x(), 0.3 * b.extent().y(), 0.01);
+      const Eigen::Vector3d c(0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y()), b.min.z() - half.z());
+      x << "      <geom name=\"support_" << i << "\" type=\"box\" size=\"" << vec(half) << "\" pos=\"" << vec(c)
+        << "\" contype=\"" << kSupportBit << "\" conaffinity=\"0\" friction=\"" << friction
+        << " 0.005 0.0001\" rgba=\"0 0 0 0\"/>\n";
+    }
+  }
+  if (any_buried) x << "    </body>\n";
+  for (size_t i = 0; i < scene.rocks.size(); ++i) {
+    const Rock& r = scene.rocks[i];
+    const MassProperties mp = massProperties(r.mesh, r.mass);
+    const Mat3& I = mp.inertia;
+    x << "    <body name=\"" << rockBody(i) << "\" pos=\"" << vec(r.T_world_rock.translation()) << "\" quat=\""
+      << quat(r.T_world_rock.linear()) << "\">\n"
+      << "      <freejoint/>\n"
+      << "      <inertial pos=\"" << vec(mp.center) << "\" mass=\"" << r.mass << "\" fullinertia=\"" << I(0, 0) << ' '
+      << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' ' << I(0, 2) << ' ' << I(1, 2) << "\"/>\n"
+      << "      <geom name=\"" << rockBody(i) << "\" type=\"mesh\" mesh=\"" << rockBody(i) << "\" contype=\"" << kRockBit
+      << "\" conaffinity=\"" << kRockAffinity << "\" friction=\"" << friction << " 0.005 0.0001\"/>\n"
+      << "    </body>\n";
+  }
+
+  // The gripper: the lifting body at T_world_gripper on a world-z slide; the jaws hinge about its x.
+  const Mat3 R = T_world_gripper.linear();
+  const Eigen::Vector3d up_local = R.transpose() * Eigen::Vector3d::UnitZ();
+  const double m = totalGripperMass(s);
+  const double jaw_inertia = 2.0 / 3.0 * s.jaw_mass * s.jaw_radius * s.jaw_radius;
+  x << "    <body name=\"gripper\" pos=\"" << vec(T_world_gripper.translation()) << "\" quat=\"" << quat(R) << "\">\n"
+    << "      <joint name=\"" << kLiftJoint << "\" type=\"slide\" axis=\"" << vec(up_local) << "\" damping=\""
+    << 2 * std::sqrt(kLiftGain * m) << "\"/>\n"
+    << "      <inertial pos=\"0 0 0\" mass=\"" << s.gripper_mass << "\" diaginertia=\"0.01 0.01 0.01\"/>\n";
+  const double half_open = 0.5 * s.open_angle;
+  const double jaw_gain = 10.0 * s.jaw_torque;  // N m / rad: the torque limit 0.1 rad before the target
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? 1.0 : -1.0;  // jaw +y opens by +half_open about x, jaw -y by -half_open
+    const Mat3 open = Eigen::AngleAxisd(sign * half_open, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    // Joint angle 0 = open; closed at -sign half_open (the joint limit).
+    const double lo = side == 0 ? -half_open : -0.05, hi = side == 0 ? 0.05 : half_open;
+    x << "      <body name=\"" << kJawJoints[side] << "\" pos=\"0 0 0\" quat=\"" << quat(open) << "\">\n"
+      << "        <joint name=\"" << kJawJoints[side] << "\" type=\"hinge\" axis=\"1 0 0\" limited=\"true\" range=\"" << lo
+      << ' ' << hi << "\" armature=\"" << kJawArmature << "\" damping=\""
+      << 2 * std::sqrt(jaw_gain * (kJawArmature + jaw_inertia)) << "\"/>\n"
+      << "        <inertial pos=\"0 " << sign * 0.5 * s.jaw_radius << " 0\" mass=\"" << s.jaw_mass << "\" diaginertia=\""
+      << jaw_inertia << ' ' << jaw_inertia << ' ' << jaw_inertia << "\"/>\n";
+    for (size_t k = 0; k < pieces.size(); ++k)
+      x << "        <geom name=\"" << kJawJoints[side] << '_' << k << "\" type=\"mesh\" mesh=\"" << kJawJoints[side] << '_'
+        << k << "\" contype=\"" << kJawBit << "\" conaffinity=\"0\" friction=\"" << s.jaw_friction
+        << " 0.005 0.0001\" priority=\"1\"/>\n";
+    x << "      </body>\n";
+  }
+  x << "    </body>\n  </worldbody>\n  <contact>\n";
+  for (size_t i = 0; i < scene.rocks.size(); ++i)
+    if (scene.rocks[i].burial > 0.0) x << "    <exclude body1=\"world\" body2=\"" << rockBody(i) << "\"/>\n";
+  x << "  </contact>\n  <actuator>\n"
+    << "    <position name=\"" << kLiftJoint << "\" joint=\"" << kLiftJoint << "\" kp=\"" << kLiftGain
+    << "\" forcelimited=\"true\" forcerange=\"" << -s.lift_force << ' ' << s.lift_force << "\"/>\n";
+  for (int side = 0; side < 2; ++side)
+    x << "    <position name=\"" << kJawJoints[side] << "\" joint=\"" << kJawJoints[side] << "\" kp=\"" << jaw_gain
+      << "\" forcelimited=\"true\" forcerange=\"" << -s.jaw_torque << ' ' << s.jaw_torque << "\"/>\n";
+  x << "  </actuator>\n</mujoco>\n";
+  return x.str();
+}
+
+GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, int rock_index, const Isometry3& T_world_gripper,
+                                           const GraspExecutionSettings& s) {
+  if (const std::string problem = s.validate(); !problem.empty())
+    throw std::invalid_argument("GraspExecutionSettings: " + problem);
+  if (rock_index < 0 || static_cast<size_t>(rock_index) >= scene.rocks.size())
+    throw std::invalid_argument("executeClamshellGrasp: rock index " + std::to_string(rock_index) +
+                                " is not in the scene's " + std::to_string(scene.rocks.size()) + " rocks");
+  if (!T_world_gripper.matrix().allFinite()) throw std::invalid_argument("executeClamshellGrasp: non-finite pose");
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::string xml = graspMjcf(scene, T_world_gripper, s);
+
+  // Load from an in-memory file.
+  std::unique_ptr<mjModel, MjModelDeleter> model;
+  {
+    auto vfs = std::make_unique<mjVFS>();  // about 2 MB of file names: not for the stack
+    mj_defaultVFS(vfs.get());
+    const char* name = "tactex_grasp.xml";
+    if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) {
+      mj_deleteVFS(vfs.get());
+      throw std::runtime_error("MuJoCo: cannot allocate the in-memory model file");
+    }
+    const int file = mj_findFileVFS(vfs.get(), name);
+    std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[file]));
+    std::array<char, 1000> error{};
+    model.reset(mj_loadXML(name, vfs.get(), error.data(), static_cast<int>(error.size())));
+    mj_deleteVFS(vfs.get());
+    if (!model) throw std::runtime_error(std::string("MuJoCo rejected the grasp model: ") + error.data());
+  }
+  mjModel* M = model.get();
+  sandElevation(M, scene.heightfield);
+  std::unique_ptr<mjData, MjDataDeleter> data(mj_makeData(M));
+  mjData* D = data.get();
+
+  const int lift_act = mj_name2id(M, mjOBJ_ACTUATOR, kLiftJoint);
+  const int jaw_act[2] = {mj_name2id(M, mjOBJ_ACTUATOR, kJawJoints[0]), mj_name2id(M, mjOBJ_ACTUATOR, kJawJoints[1])};
+  std::vector<int> bodies;
+  for (size_t i = 0; i < scene.rocks.size(); ++i) bodies.push_back(mj_name2id(M, mjOBJ_BODY, rockBody(i).c_str()));
+  const int target_body = bodies[static_cast<size_t>(rock_index)];
+  mj_forward(M, D);
+  std::vector<Eigen::Vector3d> com0;
+  for (int b : bodies) com0.push_back(bodyCom(D, b));
+
+  GraspExecutionResult result;
+  result.rock = rock_index;
+  const double dt = M->opt.timestep;
+  const double weight_offset = totalGripperMass(s) * kGravity / kLiftGain;  // feed-forward of the weight
+  const double half_open = 0.5 * s.open_angle;
+  double lift_target = 0.0, close_share = 0.0;
+  bool diverged = false;
+  auto step = [&]() {
+    D->ctrl[lift_act] = lift_target + weight_offset;
+    D->ctrl[jaw_act[0]] = -close_share * (half_open + kJawOvershoot);
+    D->ctrl[jaw_act[1]] = close_share * (half_open + kJawOvershoot);
+    mj_step(M, D);
+    ++result.steps;
+    for (int w : {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_CONTACTFULL, mjWARN_CNSTRFULL})
+      if (D->warning[w].number > 0) diverged = true;
+  };
+  auto run = [&](double seconds, const auto& each) {
+    const long n = std::lround(seconds / dt);
+    for (long k = 1; k <= n && !diverged; ++k) {
+      each(static_cast<double>(k) / static_cast<double>(n));
+      step();
+    }
+  };
+  auto nothing = [](double) {};
+
+  // Settle with the gripper open at its pose; the lift is measured from the settled rock.
+  const int jaw_body[2] = {mj_name2id(M, mjOBJ_BODY, kJawJoints[0]), mj_name2id(M, mjOBJ_BODY, kJawJoints[1])};
+  auto jawTouchesRock = [&]() {
+    for (int k = 0; k < D->ncon; ++k) {
+      const int b1 = M->geom_bodyid[D->contact[k].geom1], b2 = M->geom_bodyid[D->contact[k].geom2];
+      for (int j : jaw_body)
+        if ((b1 == j || b2 == j) && std::find(bodies.begin(), bodies.end(), b1 == j ? b2 : b1) != bodies.end())
+          return true;
+    }
+    return false;
+  };
+  result.open_jaws_touched = jawTouchesRock();
+  run(s.settle_time, [&](double) { result.open_jaws_touched |= jawTouchesRock(); });
+  const double z_start = bodyCom(D, target_body).z();
+  // Close.
+  run(s.close_time, [&](double share) { close_share = share; });
+  run(0.1, nothing);
+  // Lift until the closed bowl's bottom is `lift` above the sand it started in.
+  const Vec3 c = T_world_gripper.translation();
+  const double bowl_depth = std::max(0.0, scene.heightfield.height(c.x(), c.y()) - (c.z() - s.jaw_radius));
+  const double rise = s.lift + bowl_depth;
+  run(rise / s.lift_speed, [&](double share) { lift_target = share * rise; });
+  run(0.2, nothing);
+  const double threshold = s.success_fraction * s.lift;
+  auto risen = [&]() { return bodyCom(D, target_body).z() - z_start; };
+  result.max_lifted_height = risen();
+  const bool lifted = risen() >= threshold;
+  // Hold.
+  bool dropped = false;
+  run(s.hold, [&](double) {
+    const double h = risen();
+    result.max_lifted_height = std::max(result.max_lifted_height, h);
+    if (h < threshold) dropped = true;
+    if (lifted && !dropped) result.held_seconds += dt;
+  });
+  result.lifted_height = risen();
+  result.max_lifted_height = std::max(result.max_lifted_height, result.lifted_height);
+  if (result.lifted_height < threshold) dropped = true;
+
+  result.seconds = D->time;
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    const double d = (bodyCom(D, bodies[i]) - com0[i]).norm();
+    result.displacement.push_back(d);
+    if (static_cast<int>(i) != rock_index) result.max_other_displacement = std::max(result.max_other_displacement, d);
+  }
+  std::ostringstream detail;
+  detail << std::setprecision(3);
+  if (result.open_jaws_touched) detail << "the open jaws touched a rock where they were placed; ";
+  if (diverged) {
+    result.status = GraspExecutionResult::kFailed;
+    detail << "MuJoCo's simulation diverged or ran out of contact space";
+  } else if (!lifted) {
+    result.status = GraspExecutionResult::kMissed;
+    detail << "the rock rose " << 1000 * result.max_lifted_height << " mm of the " << 1000 * threshold
+           << " mm needed: not captured";
+  } else if (dropped) {
+    result.status = GraspExecutionResult::kDropped;
+    detail << "the rock fell after " << result.held_seconds << " s of the " << s.hold << " s hold";
+  } else {
+    result.status = GraspExecutionResult::kLifted;
+    detail << "the rock rose " << 1000 * result.lifted_height << " mm and was held " << s.hold << " s";
+  }
+  result.detail = detail.str();
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return result;
+}
+
+}  // namespace tactex::sim

@@ -1,0 +1,156 @@
+// Clam-shell grasps executed in MuJoCo on terrain scenes (rock paper Sec. 6): a centred grasp lifts
+// the rock and holds it, a grasp beside it misses, the sand holds rocks where the scene puts them.
+
+#include <tactex/models/mesh.hpp>
+#include <tactex/sim/grasp_world.hpp>
+#include <tactex_test/terrain.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace tactex::sim {
+namespace {
+
+/// One 4 x 3 x 2.5 cm rock (long axis along x) on flat sand at the patch centre.
+TerrainScene oneRock() {
+  test::RockPlacement p;
+  p.a = Eigen::Vector3d(0.02, 0.015, 0.0125);
+  return test::flatTerrain({p});
+}
+
+Vec3 rockCenter(const Rock& rock) { return rock.T_world_rock * massProperties(rock.mesh, rock.mass).center; }
+
+/// The open gripper centred over (x, y), hinge along world x, lowered until the rims touch the sand.
+Isometry3 gripperAt(const TerrainScene& scene, double x, double y, const GraspExecutionSettings& s = {}) {
+  Isometry3 T = Isometry3::Identity();
+  T.translation() = Vec3(x, y, scene.heightfield.height(x, y) + s.jaw_radius * std::cos(s.open_angle / 2));
+  return T;
+}
+
+TEST(GraspWorld, CentredGraspLiftsAndHoldsTheRock) {
+  const TerrainScene scene = oneRock();
+  const Vec3 c = rockCenter(scene.rocks[0]);
+  const GraspExecutionSettings s;
+  const GraspExecutionResult r = executeClamshellGrasp(scene, 0, gripperAt(scene, c.x(), c.y()), s);
+  EXPECT_EQ(r.status, GraspExecutionResult::kLifted) << r.detail;
+  EXPECT_EQ(r.rock, 0);
+  EXPECT_FALSE(r.open_jaws_touched);
+  EXPECT_GE(r.lifted_height, 0.045) << r.detail;
+  EXPECT_LT(r.lifted_height, 0.09);  // it rose with the gripper, no more
+  EXPECT_NEAR(r.held_seconds, s.hold, 0.01);
+  ASSERT_EQ(r.displacement.size(), 1u);
+  EXPECT_GE(r.displacement[0], 0.045);
+  EXPECT_GT(r.seconds, s.hold);
+  // Deterministic.
+  const GraspExecutionResult again = executeClamshellGrasp(scene, 0, gripperAt(scene, c.x(), c.y()), s);
+  EXPECT_EQ(again.lifted_height, r.lifted_height);
+  EXPECT_EQ(again.steps, r.steps);
+  std::printf("centred grasp: %s; %.1f mm, %.2f s simulated, %ld steps, %.2f s wall\n", r.detail.c_str(),
+              1000 * r.lifted_height, r.seconds, r.steps, r.wall_seconds);
+}
+
+TEST(GraspWorld, GraspBesideTheRockMisses) {
+  const TerrainScene scene = oneRock();
+  const Vec3 c = rockCenter(scene.rocks[0]);
+  const GraspExecutionResult r = executeClamshellGrasp(scene, 0, gripperAt(scene, c.x(), c.y() + 0.10));
+  EXPECT_EQ(r.status, GraspExecutionResult::kMissed) << r.detail;
+  EXPECT_LT(r.max_lifted_height, 0.005);
+  EXPECT_LT(r.displacement[0], 0.002);  // untouched: the jaws pass through the sand, not the rock
+  EXPECT_EQ(r.held_seconds, 0.0);
+  EXPECT_FALSE(r.open_jaws_touched);
+}
+
+TEST(GraspWorld, GraspLeavesTheNeighbourInPlace) {
+  // A second rock 8 cm along the hinge axis: just beyond the jaws' reach (4.5 cm + 2 cm).
+  test::RockPlacement p;
+  p.a = Eigen::Vector3d(0.02, 0.015, 0.0125);
+  test::RockPlacement n = p;
+  n.x = 0.08;
+  const TerrainScene scene = test::flatTerrain({p, n});
+  const Vec3 c = rockCenter(scene.rocks[0]);
+  const GraspExecutionResult r = executeClamshellGrasp(scene, 0, gripperAt(scene, c.x(), c.y()));
+  EXPECT_EQ(r.status, GraspExecutionResult::kLifted) << r.detail;
+  EXPECT_FALSE(r.open_jaws_touched);
+  ASSERT_EQ(r.displacement.size(), 2u);
+  EXPECT_GE(r.displacement[0], 0.045);
+  EXPECT_LT(r.displacement[1], 0.002);  // settling only (measured 0.7 mm)
+  EXPECT_EQ(r.max_other_displacement, r.displacement[1]);
+}
+
+TEST(GraspWorld, OpenJawsPlacedOnTheRockAreReported) {
+  // 4 cm to the side, the open jaw -y's rim lies inside the rock's footprint, under the sand.
+  const TerrainScene scene = oneRock();
+  const Vec3 c = rockCenter(scene.rocks[0]);
+  const GraspExecutionResult r = executeClamshellGrasp(scene, 0, gripperAt(scene, c.x(), c.y() + 0.04));
+  EXPECT_TRUE(r.open_jaws_touched);
+  EXPECT_NE(r.status, GraspExecutionResult::kLifted) << r.detail;
+}
+
+TEST(GraspWorld, RocksRestWhereTheScenePutsThemOnUndulatingSand) {
+  // Undulating sand (checks the hfield's orientation: a rock on the wrong heights would move), one
+  // irregular rock on the surface and one 30 % buried (on its hidden support); the gripper far from
+  // both.
+  TerrainScene scene;
+  scene.terrain.size = Eigen::Vector2d(0.3, 0.3);
+  scene.terrain.roughness = 0.0;
+  scene.terrain.undulation = 0.008;
+  scene.terrain.undulation_scale = 0.15;
+  scene.heightfield = makeHeightfield(scene.terrain, 7);
+  for (int k = 0; k < 2; ++k) {
+    Rock rock;
+    rock.id = "rock" + std::to_string(k);
+    rock.a = Eigen::Vector3d(0.02, 0.015, 0.0125);
+    rock.shape_seed = static_cast<std::uint64_t>(k + 1);
+    rock.mesh = makeRockMesh(rock);
+    buryRock(rock, scene.heightfield, k == 0 ? -0.06 : 0.05, k == 0 ? 0.03 : -0.04, 0.3 * k, k == 0 ? 0.0 : 0.3);
+    scene.rocks.push_back(rock);
+  }
+  GraspExecutionSettings s;
+  s.hold = 0.2;
+  const GraspExecutionResult r = executeClamshellGrasp(scene, 0, gripperAt(scene, 0.09, 0.09, s), s);
+  EXPECT_EQ(r.status, GraspExecutionResult::kMissed) << r.detail;
+  ASSERT_EQ(r.displacement.size(), 2u);
+  // Irregular rocks rock onto a stable pose (measured 1.4 and 3.3 mm); on heights mirrored in y
+  // rock 0 would fall 15 mm and rock 1 start 13 mm inside the sand.
+  EXPECT_LT(r.displacement[0], 0.005);
+  EXPECT_LT(r.displacement[1], 0.005);
+  EXPECT_LT(r.max_other_displacement, 0.005);
+}
+
+TEST(GraspWorld, InvalidInputsThrow) {
+  const TerrainScene scene = oneRock();
+  const Isometry3 T = gripperAt(scene, 0.0, 0.0);
+  auto with = [](auto change) {
+    GraspExecutionSettings s;
+    change(s);
+    return s;
+  };
+  EXPECT_EQ(GraspExecutionSettings{}.validate(), "");
+  const GraspExecutionSettings bad[] = {
+      with([](GraspExecutionSettings& s) { s.open_angle = 0.0; }),
+      with([](GraspExecutionSettings& s) { s.open_angle = 3.2; }),
+      with([](GraspExecutionSettings& s) { s.jaw_radius = -0.01; }),
+      with([](GraspExecutionSettings& s) { s.lift = 0.0; }),
+      with([](GraspExecutionSettings& s) { s.hold = -1.0; }),
+      with([](GraspExecutionSettings& s) { s.jaw_torque = 0.0; }),
+      with([](GraspExecutionSettings& s) { s.lift_force = 1.0; }),  // cannot carry the gripper
+      with([](GraspExecutionSettings& s) { s.timestep = 0.0; }),
+      with([](GraspExecutionSettings& s) { s.jaw_thickness = 0.05; }),
+      with([](GraspExecutionSettings& s) { s.lift = std::nan(""); }),
+  };
+  for (const GraspExecutionSettings& s : bad) {
+    EXPECT_NE(s.validate(), "");
+    EXPECT_THROW(executeClamshellGrasp(scene, 0, T, s), std::invalid_argument);
+  }
+  EXPECT_THROW(executeClamshellGrasp(scene, 1, T), std::invalid_argument);
+  EXPECT_THROW(executeClamshellGrasp(scene, -1, T), std::invalid_argument);
+  TerrainScene empty = scene;
+  empty.heightfield = Heightfield{};
+  EXPECT_THROW(executeClamshellGrasp(empty, 0, T), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tactex::sim
