@@ -1,5 +1,7 @@
 #include <tactex/sim/grasp_world.hpp>
 
+#include "mjcf_text.hpp"
+
 #include <tactex/models/mesh.hpp>
 
 #include <mujoco/mujoco.h>
@@ -29,26 +31,6 @@ constexpr double kJawArmature = 0.002;  // kg m^2 added to each hinge (keeps the
 constexpr int kSandBit = 1, kJawBit = 2, kSupportBit = 4, kRockBit = 8;
 constexpr int kRockAffinity = kSandBit | kJawBit | kSupportBit | kRockBit;
 
-std::string vec(const Eigen::Vector3d& v) {
-  std::ostringstream s;
-  s << std::setprecision(9) << v.x() << ' ' << v.y() << ' ' << v.z();
-  return s.str();
-}
-
-/// MJCF quaternions are (w, x, y, z).
-std::string quat(const Mat3& R) {
-  const Eigen::Quaterniond q(R);
-  std::ostringstream s;
-  s << std::setprecision(12) << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
-  return s.str();
-}
-
-std::string points(const std::vector<Eigen::Vector3d>& ps) {
-  std::ostringstream s;
-  s << std::setprecision(8);
-  for (const auto& p : ps) s << p.x() << ' ' << p.y() << ' ' << p.z() << ' ';
-  return s.str();
-}
 
 std::string rockBody(size_t i) { return "rock_" + std::to_string(i); }
 const char* kLiftJoint = "lift";
@@ -182,7 +164,7 @@ std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_grippe
   for (size_t i = 0; i < scene.rocks.size(); ++i) {
     std::vector<Eigen::Vector3d> vs;
     for (const auto& v : scene.rocks[i].mesh.vertices) vs.push_back(v.cast<double>());
-    x << "    <mesh name=\"" << rockBody(i) << "\" vertex=\"" << points(vs) << "\"/>\n";
+    x << "    <mesh name=\"" << rockBody(i) << "\" vertex=\"" << mjcf::vertexList(vs) << "\"/>\n";
   }
   const auto pieces = shellPieces(s);
   for (int side = 0; side < 2; ++side)
@@ -190,14 +172,14 @@ std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_grippe
       std::vector<Eigen::Vector3d> ps = pieces[k];
       if (side == 1)
         for (auto& p : ps) p.y() = -p.y();
-      x << "    <mesh name=\"" << kJawJoints[side] << '_' << k << "\" vertex=\"" << points(ps) << "\"/>\n";
+      x << "    <mesh name=\"" << kJawJoints[side] << '_' << k << "\" vertex=\"" << mjcf::vertexList(ps) << "\"/>\n";
     }
   x << "  </asset>\n  <worldbody>\n";
 
   const double friction = scene.terrain.friction;
   // The sand is a geom of the world body: MuJoCo 2.2.2's broadphase pairs every body with the world
   // and with any other static body holding a plane or hfield, and has room for each pair once only.
-  x << "    <geom name=\"sand\" type=\"hfield\" hfield=\"sand\" pos=\"" << vec({hf.x0 + sx, hf.y0 + sy, zmin})
+  x << "    <geom name=\"sand\" type=\"hfield\" hfield=\"sand\" pos=\"" << mjcf::vec({hf.x0 + sx, hf.y0 + sy, zmin})
     << "\" contype=\"" << kSandBit << "\" conaffinity=\"0\" friction=\"" << friction << " 0.005 0.0001\"/>\n"
     << "    <geom name=\"floor\" type=\"plane\" size=\"5 5 0.1\" pos=\"0 0 " << zmin - 0.5 << "\" contype=\"" << kSandBit
     << "\" conaffinity=\"0\"/>\n";
@@ -213,7 +195,7 @@ std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_grippe
       const Aabb b = bounds(transformed(r.mesh, r.T_world_rock));
       const Eigen::Vector3d half(0.3 * b.extent().x(), 0.3 * b.extent().y(), 0.01);
       const Eigen::Vector3d c(0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y()), b.min.z() - half.z());
-      x << "      <geom name=\"support_" << i << "\" type=\"box\" size=\"" << vec(half) << "\" pos=\"" << vec(c)
+      x << "      <geom name=\"support_" << i << "\" type=\"box\" size=\"" << mjcf::vec(half) << "\" pos=\"" << mjcf::vec(c)
         << "\" contype=\"" << kSupportBit << "\" conaffinity=\"0\" friction=\"" << friction
         << " 0.005 0.0001\" rgba=\"0 0 0 0\"/>\n";
     }
@@ -223,10 +205,10 @@ std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_grippe
     const Rock& r = scene.rocks[i];
     const MassProperties mp = massProperties(r.mesh, r.mass);
     const Mat3& I = mp.inertia;
-    x << "    <body name=\"" << rockBody(i) << "\" pos=\"" << vec(r.T_world_rock.translation()) << "\" quat=\""
-      << quat(r.T_world_rock.linear()) << "\">\n"
+    x << "    <body name=\"" << rockBody(i) << "\" pos=\"" << mjcf::vec(r.T_world_rock.translation()) << "\" quat=\""
+      << mjcf::quat(r.T_world_rock.linear()) << "\">\n"
       << "      <freejoint/>\n"
-      << "      <inertial pos=\"" << vec(mp.center) << "\" mass=\"" << r.mass << "\" fullinertia=\"" << I(0, 0) << ' '
+      << "      <inertial pos=\"" << mjcf::vec(mp.center) << "\" mass=\"" << r.mass << "\" fullinertia=\"" << I(0, 0) << ' '
       << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' ' << I(0, 2) << ' ' << I(1, 2) << "\"/>\n"
       << "      <geom name=\"" << rockBody(i) << "\" type=\"mesh\" mesh=\"" << rockBody(i) << "\" contype=\"" << kRockBit
       << "\" conaffinity=\"" << kRockAffinity << "\" friction=\"" << friction << " 0.005 0.0001\"/>\n"
@@ -238,8 +220,8 @@ std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_grippe
   const Eigen::Vector3d up_local = R.transpose() * Eigen::Vector3d::UnitZ();
   const double m = totalGripperMass(s);
   const double jaw_inertia = 2.0 / 3.0 * s.jaw_mass * s.jaw_radius * s.jaw_radius;
-  x << "    <body name=\"gripper\" pos=\"" << vec(T_world_gripper.translation()) << "\" quat=\"" << quat(R) << "\">\n"
-    << "      <joint name=\"" << kLiftJoint << "\" type=\"slide\" axis=\"" << vec(up_local) << "\" damping=\""
+  x << "    <body name=\"gripper\" pos=\"" << mjcf::vec(T_world_gripper.translation()) << "\" quat=\"" << mjcf::quat(R) << "\">\n"
+    << "      <joint name=\"" << kLiftJoint << "\" type=\"slide\" axis=\"" << mjcf::vec(up_local) << "\" damping=\""
     << 2 * std::sqrt(kLiftGain * m) << "\"/>\n"
     << "      <inertial pos=\"0 0 0\" mass=\"" << s.gripper_mass << "\" diaginertia=\"0.01 0.01 0.01\"/>\n";
   const double half_open = 0.5 * s.open_angle;
@@ -249,7 +231,7 @@ std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_grippe
     const Mat3 open = Eigen::AngleAxisd(sign * half_open, Eigen::Vector3d::UnitX()).toRotationMatrix();
     // Joint angle 0 = open; closed at -sign half_open (the joint limit).
     const double lo = side == 0 ? -half_open : -0.05, hi = side == 0 ? 0.05 : half_open;
-    x << "      <body name=\"" << kJawJoints[side] << "\" pos=\"0 0 0\" quat=\"" << quat(open) << "\">\n"
+    x << "      <body name=\"" << kJawJoints[side] << "\" pos=\"0 0 0\" quat=\"" << mjcf::quat(open) << "\">\n"
       << "        <joint name=\"" << kJawJoints[side] << "\" type=\"hinge\" axis=\"1 0 0\" limited=\"true\" range=\"" << lo
       << ' ' << hi << "\" armature=\"" << kJawArmature << "\" damping=\""
       << 2 * std::sqrt(jaw_gain * (kJawArmature + jaw_inertia)) << "\"/>\n"
@@ -285,23 +267,9 @@ GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, int rock_i
   const auto wall0 = std::chrono::steady_clock::now();
   const std::string xml = graspMjcf(scene, T_world_gripper, s);
 
-  // Load from an in-memory file.
-  std::unique_ptr<mjModel, MjModelDeleter> model;
-  {
-    auto vfs = std::make_unique<mjVFS>();  // about 2 MB of file names: not for the stack
-    mj_defaultVFS(vfs.get());
-    const char* name = "tactex_grasp.xml";
-    if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) {
-      mj_deleteVFS(vfs.get());
-      throw std::runtime_error("MuJoCo: cannot allocate the in-memory model file");
-    }
-    const int file = mj_findFileVFS(vfs.get(), name);
-    std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[file]));
-    std::array<char, 1000> error{};
-    model.reset(mj_loadXML(name, vfs.get(), error.data(), static_cast<int>(error.size())));
-    mj_deleteVFS(vfs.get());
-    if (!model) throw std::runtime_error(std::string("MuJoCo rejected the grasp model: ") + error.data());
-  }
+  std::string error;
+  std::unique_ptr<mjModel, MjModelDeleter> model(mjcf::loadMjcfText(xml, "tactex_grasp.xml", error));
+  if (!model) throw std::runtime_error("MuJoCo rejected the grasp model: " + error);
   mjModel* M = model.get();
   sandElevation(M, scene.heightfield);
   std::unique_ptr<mjData, MjDataDeleter> data(mj_makeData(M));

@@ -1,4 +1,5 @@
 #include "mjcf_builder.hpp"
+#include "mjcf_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,27 +9,6 @@
 namespace tactex::sim::mjcf {
 
 namespace {
-
-std::string vec(const Eigen::Vector3d& v) {
-  std::ostringstream s;
-  s << std::setprecision(9) << v.x() << ' ' << v.y() << ' ' << v.z();
-  return s.str();
-}
-
-/// MJCF quaternions are (w, x, y, z).
-std::string quat(const Mat3& R) {
-  const Eigen::Quaterniond q(R);
-  std::ostringstream s;
-  s << std::setprecision(12) << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
-  return s.str();
-}
-
-std::string vertices(const TriangleMesh& mesh) {
-  std::ostringstream s;
-  s << std::setprecision(8);
-  for (const auto& v : mesh.vertices) s << v.x() << ' ' << v.y() << ' ' << v.z() << ' ';
-  return s.str();
-}
 
 /// True when the object collides as a MuJoCo primitive: a procedural box or cylinder without
 /// pieces of its own (their meshes are centred on the primitive's frame; primitives collide
@@ -118,7 +98,7 @@ std::string buildMjcf(const Scene& scene, const PhysicsSettings& settings) {
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const auto ps = pieces(scene.objects[i]);
     for (size_t k = 0; k < ps.size(); ++k)
-      x << "    <mesh name=\"" << objectGeomPrefix(i) << k << "\" vertex=\"" << vertices(*ps[k]) << "\"/>\n";
+      x << "    <mesh name=\"" << objectGeomPrefix(i) << k << "\" vertex=\"" << vertexList(ps[k]->vertices) << "\"/>\n";
   }
   x << "  </asset>\n  <worldbody>\n";
   const TableSpec& t = scene.table;

@@ -1,4 +1,5 @@
 #include "mjcf_builder.hpp"
+#include "mjcf_text.hpp"
 
 #include <tactex/models/error.hpp>
 #include <tactex/models/footprint.hpp>
@@ -101,19 +102,9 @@ struct PhysicsWorld::Impl {
   }
 
   void load(const std::vector<bool>& movable) {
-    auto vfs = std::make_unique<mjVFS>();  // about 2 MB of file names: not for the stack
-    mj_defaultVFS(vfs.get());
-    const char* name = "tactex_scene.xml";
-    if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) {
-      mj_deleteVFS(vfs.get());
-      throw std::runtime_error("MuJoCo: cannot allocate the in-memory model file");
-    }
-    const int file = mj_findFileVFS(vfs.get(), name);
-    std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[file]));
-    std::array<char, 1000> error{};
-    model = mj_loadXML(name, vfs.get(), error.data(), static_cast<int>(error.size()));
-    mj_deleteVFS(vfs.get());
-    if (!model) throw InputError(scene.source, std::string("MuJoCo rejected the scene's model: ") + error.data());
+    std::string error;
+    model = mjcf::loadMjcfText(xml, "tactex_scene.xml", error);
+    if (!model) throw InputError(scene.source, "MuJoCo rejected the scene's model: " + error);
     data = mj_makeData(model);
 
     object_body.clear();
