@@ -195,14 +195,10 @@ TEST(DeformableSurface, FitsARenderedRocksExposedPart) {
   const sim::RangeCapture c = sensor.capture();
   // The rock's pixels and a 3-pixel ring of sand around them (ground truth picks them: test data only).
   std::vector<Eigen::Vector3d> pts;
+  const Image<std::uint8_t> near = test::nearRock(c.image, c.rock_ids, 1, 3);
   for (int v = 0; v < c.image.height(); ++v)
-    for (int u = 0; u < c.image.width(); ++u) {
-      bool near = false;
-      for (int dv = -3; dv <= 3 && !near; ++dv)
-        for (int du = -3; du <= 3 && !near; ++du)
-          near = c.rock_ids.contains(u + du, v + dv) && c.rock_ids(u + du, v + dv) == 1;
-      if (near && c.image.valid(u, v)) pts.push_back(c.image.point(u, v).cast<double>());
-    }
+    for (int u = 0; u < c.image.width(); ++u)
+      if (near(u, v)) pts.push_back(c.image.point(u, v).cast<double>());
   ASSERT_GT(pts.size(), 200u);
   const Rock& rock = scene.rocks[0];
   const TriangleMesh truth = transformed(rock.mesh, rock.T_world_rock);

@@ -86,18 +86,10 @@ TEST(RockContour, TheTerrainCutKeepsTheRockClosesItsBottomAndTrimsTheRegionToIt)
   const sim::RangeCapture c = sensor.capture();
   // A region: the rock's pixels and a 3-pixel ring of sand around them.
   perception::ContourResult region;
-  region.region = Image<std::uint8_t>(c.image.width(), c.image.height(), 0);
+  region.region = test::nearRock(c.image, c.rock_ids, 1, 3);
   for (int v = 0; v < c.image.height(); ++v)
-    for (int u = 0; u < c.image.width(); ++u) {
-      bool near = false;
-      for (int dv = -3; dv <= 3 && !near; ++dv)
-        for (int du = -3; du <= 3 && !near; ++du)
-          near = c.rock_ids.contains(u + du, v + dv) && c.rock_ids(u + du, v + dv) == 1;
-      if (near && c.image.valid(u, v)) {
-        region.region(u, v) = 1;
-        region.points.push_back(c.image.point(u, v).cast<double>());
-      }
-    }
+    for (int u = 0; u < c.image.width(); ++u)
+      if (region.region(u, v)) region.points.push_back(c.image.point(u, v).cast<double>());
   const perception::TerrainCut cut = perception::cutAtTerrain(c.image, region);
   ASSERT_TRUE(cut.has_plane);
   EXPECT_NEAR(cut.plane[2], 0.0, 5e-4);  // the flat sand, z = 0
