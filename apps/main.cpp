@@ -257,11 +257,11 @@ int main(int argc, char** argv) {
   tactex::RocksOptions rocks;
   std::uint64_t rocks_seed = 0;
   auto* rocks_cmd = app.add_subcommand(
-      "rocks", "Rock sampling on a terrain scene: range image, features, automatic selection (rock paper; notebooks_docs/rocks.md)");
+      "rocks", "Rock sampling on a terrain scene: range image, features, selection, contours, superquadrics or deformable surfaces, clam-shell grasps one rock after another (rock paper; notebooks_docs/rocks.md)");
   rocks_cmd->add_option("--scene", rocks.scene, "Terrain scene (tactex-scene/2), e.g. configs/scenes/rocks.yaml")->required();
   rocks_cmd->add_option("--out", rocks.out, "Output folder (replaced when complete)")->required();
   auto* rocks_seed_option = rocks_cmd->add_option("--seed", rocks_seed, "Seed of the sand, the rocks and the sensor noise (overrides the scene's)");
-  rocks_cmd->add_option("--stage", rocks.stage, "How far the cycle goes")->capture_default_str();
+  rocks_cmd->add_option("--stage", rocks.stage, "How far the cycle goes: perception (the first capture only) or cycle (grasp rocks until none is left that the gripper can take)")->capture_default_str();
   rocks_cmd->add_option("--model", rocks.model, "superquadric, or surface: deformable surfaces too (Sec. 4)")->capture_default_str();
   rocks_cmd->add_option("--terrains", rocks.terrains, "Terrains to run, seeds --seed (or the scene's) upwards; scores pooled")->capture_default_str();
   rocks_cmd->add_flag("!--no-pictures", rocks.pictures, "Do not write the pictures");
@@ -396,12 +396,23 @@ int main(int argc, char** argv) {
                 << ", centre error median " << r.center_error_median << " m"
                 << (r.surface_distance_median >= 0.0 ? "; deformable surface distance median " + std::to_string(r.surface_distance_median) + " m" : std::string())
                 << "\n"
-                << "  perception " << r.perception_s << " s, wall " << r.wall_time_s << " s\n"
+                << (rocks.stage == "cycle"
+                        ? "  grasp success " + std::to_string(r.grasp_succeeded) + " of " + std::to_string(r.grasp_graspable) +
+                              " graspable rock(s) (" + std::to_string(r.grasp_attempted) + " attempted; " +
+                              std::to_string(r.grasps) + " grasp(s), " + std::to_string(r.holding) + " holding, " +
+                              std::to_string(r.lifted_rocks) + " rock(s) lifted in all)\n"
+                        : std::string())
+                << "  perception " << r.perception_s << " s"
+                << (rocks.stage == "cycle" ? ", planning " + std::to_string(r.planning_s) + " s, physics " +
+                                                 std::to_string(r.physics_wall_s) + " s wall (" + std::to_string(r.physics_sim_s) + " s simulated)"
+                                           : std::string())
+                << ", wall " << r.wall_time_s << " s\n"
                 << "  wrote " << rocks.out << "/ (summary.json"
                 << (rocks.terrains > 1 ? ", terrains/seed_K/ with each terrain's range/ and summary.json" : ", range/")
                 << (rocks.pictures ? std::string(rocks.terrains > 1 ? "; pictures of the first terrain: " : ", ") +
                                          "features.png, selection.png, contours.png, superquadrics.png" +
-                                         (rocks.model == "surface" ? ", surfaces.png" : "")
+                                         (rocks.model == "surface" ? ", surfaces.png" : "") +
+                                         (rocks.stage == "cycle" ? ", grasps.png" : "")
                                    : std::string())
                 << ")\n";
     } else if (*refine_cmd) {

@@ -1,14 +1,14 @@
 #include "rocks_job.hpp"
 
-#include <tactex/experiments/rock_perception.hpp>
+#include "rocks_pictures.hpp"
+
+#include <tactex/experiments/rock_cycle.hpp>
 #include <tactex/models/error.hpp>
 #include <tactex/models/image_io.hpp>
 #include <tactex/models/preview.hpp>
 #include <tactex/models/statistics.hpp>
 #include <tactex/models/terrain_io.hpp>
-#include <tactex/perception/rock_features.hpp>
-#include <tactex/perception/rock_selection.hpp>
-#include <tactex/sim/range_sensor.hpp>
+#include <tactex/sim/rock_site.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -16,135 +16,18 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace tactex {
 
-namespace {
-
-Image<Rgb8> grey(const RangeImage& image) {
-  Image<Rgb8> out(image.width(), image.height());
-  for (size_t i = 0; i < out.data.size(); ++i) out.data[i] = {image.intensity.data[i], image.intensity.data[i], image.intensity.data[i]};
-  return out;
-}
-
-/// Fig. 6: features over the intensity image (shadows blue, discontinuities red, normals yellow).
-Image<Rgb8> featurePicture(const RangeImage& image, const perception::RockFeatures& f) {
-  Image<Rgb8> out = grey(image);
-  for (size_t i = 0; i < out.data.size(); ++i) {
-    const std::uint8_t k = f.kinds.data[i];
-    if (k & perception::kDiscontinuityFeature) out.data[i] = {230, 40, 40};
-    else if (k & perception::kNormalFeature) out.data[i] = {240, 210, 40};
-    else if (k & perception::kShadowFeature) out.data[i] = {40, 90, 230};
-  }
-  drawText(out, "features", 4, 12);
-  return out;
-}
-
-/// Fig. 12 in the image: kept shadows, A, B and the starting points S.
-Image<Rgb8> selectionPicture(const RangeImage& image, const RangeSensorGeometry& sensor, const perception::ObjectSelection& s) {
-  Image<Rgb8> out = grey(image);
-  const Isometry3 T_camera_world = sensor.camera.T_world_camera.inverse();
-  const auto pixel = [&](const Vec3& p) { return sensor.camera.project(T_camera_world * p); };
-  for (const perception::ShadowRegion& r : s.shadows) {
-    const Rgb8 c = r.verdict == perception::ShadowVerdict::kKept ? Rgb8{40, 90, 230} : Rgb8{120, 120, 160};
-    for (const int i : r.pixels) out.data[static_cast<size_t>(i)] = c;
-    if (r.verdict != perception::ShadowVerdict::kKept && r.verdict != perception::ShadowVerdict::kMerged) continue;
-    drawLine(out, pixel(r.A), pixel(r.B), {250, 250, 250}, 1);
-  }
-  for (const perception::StartPoint& p : s.starts) {
-    const Eigen::Vector2d c(p.u, p.v);
-    drawLine(out, c - Eigen::Vector2d(3, 0), c + Eigen::Vector2d(3, 0), {40, 230, 40}, 1);
-    drawLine(out, c - Eigen::Vector2d(0, 3), c + Eigen::Vector2d(0, 3), {40, 230, 40}, 1);
-  }
-  drawText(out, "selection", 4, 12);
-  return out;
-}
-
-/// Fig. 8: each contour over the intensity image, its region tinted, its start marked.
-Image<Rgb8> contourPicture(const RangeImage& image, const experiments::RockPerceptionResult& r) {
-  Image<Rgb8> out = grey(image);
-  for (size_t k = 0; k < r.detections.size(); ++k) {
-    const Rgb8 c = instanceColor(static_cast<std::uint16_t>(k + 1));
-    tintMask(out, r.detections[k].region, c, 0.35);
-    for (const Eigen::Vector2i& p : r.detections[k].contour.contour) out(p.x(), p.y()) = c;
-    const Eigen::Vector2d s(r.detections[k].start.u, r.detections[k].start.v);
-    drawLine(out, s - Eigen::Vector2d(2, 0), s + Eigen::Vector2d(2, 0), {255, 255, 255}, 1);
-    drawLine(out, s - Eigen::Vector2d(0, 2), s + Eigen::Vector2d(0, 2), {255, 255, 255}, 1);
-  }
-  drawText(out, "contours", 4, 12);
-  return out;
-}
-
-/// Fig. 9: the fitted superquadrics as wireframes over the intensity image.
-Image<Rgb8> superquadricPicture(const RangeImage& image, const RangeSensorGeometry& sensor,
-                                const experiments::RockPerceptionResult& r) {
-  Image<Rgb8> out = grey(image);
-  const Isometry3 T_camera_world = sensor.camera.T_world_camera.inverse();
-  for (size_t k = 0; k < r.detections.size(); ++k) {
-    const solvers::SuperquadricFit& fit = r.detections[k].fit;
-    if (fit.status == solvers::SuperquadricFitStatus::kTooFewPoints || fit.status == solvers::SuperquadricFitStatus::kFailed) continue;
-    // Parallels and meridians of the parametric surface (rock paper Sec. 3.2, makeSuperquadric's).
-    const solvers::Superquadric& q = fit.superquadric;
-    const Rgb8 c = instanceColor(static_cast<std::uint16_t>(k + 1));
-    const auto spow = [](double x, double e) { return std::copysign(std::pow(std::abs(x), e), x); };
-    const auto pixel = [&](double eta, double omega) {
-      const double ce = spow(std::cos(eta), q.e[0]);
-      const Vec3 p(q.a.x() * ce * spow(std::cos(omega), q.e[1]), q.a.y() * ce * spow(std::sin(omega), q.e[1]),
-                   q.a.z() * spow(std::sin(eta), q.e[0]));
-      return sensor.camera.project(T_camera_world * (q.T_world_sq * p));
-    };
-    constexpr double kPi = 3.14159265358979323846;
-    constexpr int kSamples = 32;
-    for (int i = 1; i < 6; ++i) {  // parallels
-      const double eta = -kPi / 2 + kPi * i / 6;
-      for (int j = 0; j < kSamples; ++j)
-        drawLine(out, pixel(eta, 2 * kPi * j / kSamples), pixel(eta, 2 * kPi * (j + 1) / kSamples), c, 1);
-    }
-    for (int i = 0; i < 8; ++i) {  // meridians
-      const double omega = 2 * kPi * i / 8;
-      for (int j = 0; j < kSamples; ++j)
-        drawLine(out, pixel(-kPi / 2 + kPi * j / kSamples, omega), pixel(-kPi / 2 + kPi * (j + 1) / kSamples, omega), c, 1);
-    }
-  }
-  drawText(out, "superquadrics", 4, 12);
-  return out;
-}
-
-/// Fig. 11: each deformable surface's snapshots (initial, t0 / 2, t0, final) as wireframes, left to right.
-Image<Rgb8> surfacePicture(const RangeImage& image, const RangeSensorGeometry& sensor, const experiments::RockPerceptionResult& r) {
-  const Isometry3 T_camera_world = sensor.camera.T_world_camera.inverse();
-  std::vector<Image<Rgb8>> panels;
-  size_t stages = 0;
-  for (const experiments::RockDetection& d : r.detections) stages = std::max(stages, d.surface.snapshots.size());
-  for (size_t k = 0; k < std::max<size_t>(1, stages); ++k) {
-    Image<Rgb8> out = grey(image);
-    for (size_t i = 0; i < r.detections.size(); ++i) {
-      const auto& snapshots = r.detections[i].surface.snapshots;
-      const TriangleMesh* mesh = k < snapshots.size() ? &snapshots[k] : nullptr;
-      if (!mesh && k + 1 == stages && r.detections[i].surface.status != perception::DeformableSurfaceStatus::kNoData)
-        mesh = &r.detections[i].surface.mesh;
-      if (!mesh) continue;
-      const Rgb8 c = instanceColor(static_cast<std::uint16_t>(i + 1));
-      const auto pixel = [&](int v) { return sensor.camera.project(T_camera_world * mesh->vertices[static_cast<size_t>(v)].cast<double>()); };
-      for (const Eigen::Vector3i& t : mesh->triangles)
-        for (int e = 0; e < 3; ++e)
-          if (t[e] < t[(e + 1) % 3]) drawLine(out, pixel(t[e]), pixel(t[(e + 1) % 3]), c, 1);
-    }
-    drawText(out, "surfaces " + std::to_string(k), 4, 12);
-    panels.push_back(std::move(out));
-  }
-  return sideBySide(panels);
-}
-
-}  // namespace
-
 std::string RocksOptions::validate() const {
   if (scene.empty()) return "--scene is required";
   if (out.empty()) return "--out is required";
-  if (stage != "perception") return "unknown --stage '" + stage + "' (this build runs: perception)";
+  if (stage != "perception" && stage != "cycle") return "unknown --stage '" + stage + "' (perception, cycle)";
   if (terrains < 1) return "--terrains must be at least 1";
   if (model != "superquadric" && model != "surface") return "unknown --model '" + model + "' (superquadric, surface)";
   return "";
@@ -152,8 +35,24 @@ std::string RocksOptions::validate() const {
 
 namespace {
 
-RocksSummary runTerrain(const RocksOptions& options);
+json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+json optionalMetric(double v) { return v >= 0.0 && std::isfinite(v) ? json(v) : json(nullptr); }
 
+double fraction(int num, int den) { return den > 0 ? static_cast<double>(num) / den : 0.0; }
+
+json graspJson(const RocksSummary& s, const std::string& stop) {
+  return {{"graspable", s.grasp_graspable}, {"attempted", s.grasp_attempted}, {"succeeded", s.grasp_succeeded},
+          {"success_rate", fraction(s.grasp_succeeded, s.grasp_graspable)}, {"grasps", s.grasps},
+          {"holding", s.holding}, {"lifted_rocks", s.lifted_rocks}, {"stop", stop}};
+}
+
+json timeJson(const RocksSummary& s) {
+  return {{"perception", s.perception_s}, {"planning", s.planning_s}, {"physics_wall", s.physics_wall_s},
+          {"physics_simulated", s.physics_sim_s},
+          {"cycle_excluding_physics_per_grasp", s.grasps > 0 ? json((s.perception_s + s.planning_s) / s.grasps) : json(nullptr)}};
+}
+
+RocksSummary runTerrain(const RocksOptions& options);
 
 /// Several terrains, seeds seed, seed + 1, ...: each in terrains/seed_K/, the pooled scores beside.
 RocksSummary runTerrains(const RocksOptions& options) {
@@ -171,61 +70,133 @@ RocksSummary runTerrains(const RocksOptions& options) {
       const RocksSummary r = runTerrain(one);
       pooled.rocks += r.rocks, pooled.graspable += r.graspable, pooled.graspable_detected += r.graspable_detected;
       pooled.starts += r.starts, pooled.detections += r.detections, pooled.detections_matched += r.detections_matched;
-      pooled.perception_s += r.perception_s;
+      pooled.perception_s += r.perception_s, pooled.planning_s += r.planning_s;
+      pooled.physics_wall_s += r.physics_wall_s, pooled.physics_sim_s += r.physics_sim_s;
+      pooled.grasp_graspable += r.grasp_graspable, pooled.grasp_attempted += r.grasp_attempted;
+      pooled.grasp_succeeded += r.grasp_succeeded, pooled.grasps += r.grasps, pooled.holding += r.holding;
+      pooled.lifted_rocks += r.lifted_rocks;
       for (const auto& [from, to] : {std::pair{&r.ious, &pooled.ious}, std::pair{&r.size_errors, &pooled.size_errors},
                                      std::pair{&r.center_errors, &pooled.center_errors},
                                      std::pair{&r.surface_distances, &pooled.surface_distances}})
         to->insert(to->end(), from->begin(), from->end());
-      terrains.push_back({{"seed", *one.seed}, {"rocks", r.rocks}, {"graspable", r.graspable},
-                          {"graspable_detected", r.graspable_detected}, {"detections", r.detections},
-                          {"matched", r.detections_matched}, {"folder", "terrains/seed_" + std::to_string(*one.seed)}});
+      json t = {{"seed", *one.seed}, {"rocks", r.rocks}, {"graspable", r.graspable},
+                {"graspable_detected", r.graspable_detected}, {"detections", r.detections},
+                {"matched", r.detections_matched}, {"folder", "terrains/seed_" + std::to_string(*one.seed)}};
+      if (options.stage == "cycle")
+        t["grasp"] = {{"graspable", r.grasp_graspable}, {"attempted", r.grasp_attempted}, {"succeeded", r.grasp_succeeded},
+                      {"grasps", r.grasps}};
+      terrains.push_back(t);
     }
-    pooled.recall = pooled.graspable ? static_cast<double>(pooled.graspable_detected) / pooled.graspable : 0.0;
-    pooled.precision = pooled.detections ? static_cast<double>(pooled.detections_matched) / pooled.detections : 0.0;
+    pooled.recall = fraction(pooled.graspable_detected, pooled.graspable);
+    pooled.precision = fraction(pooled.detections_matched, pooled.detections);
     pooled.contour_iou_median = median(pooled.ious);
     pooled.size_error_median = median(pooled.size_errors);
     pooled.center_error_median = median(pooled.center_errors);
     pooled.surface_distance_median = pooled.surface_distances.empty() ? -1.0 : median(pooled.surface_distances);
     pooled.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const json j = {{"scene", options.scene}, {"seeds", {first, first + static_cast<std::uint64_t>(options.terrains) - 1}},
-                    {"stage", options.stage},
-                    {"detection", {{"recall", pooled.recall}, {"precision", pooled.precision}, {"graspable", pooled.graspable},
-                                   {"graspable_detected", pooled.graspable_detected}, {"detections", pooled.detections},
-                                   {"matched", pooled.detections_matched}}},
-                    {"contour_iou_median", pooled.contour_iou_median},
-                    {"model", options.model},
-                    {"surface_distance_median_m", pooled.surface_distance_median >= 0.0 ? json(pooled.surface_distance_median) : json(nullptr)},
-                    {"fit", {{"size_error_median", pooled.size_error_median}, {"center_error_median_m", pooled.center_error_median},
-                             {"error_function", solvers::toString(experiments::RockPerceptionSettings{}.fit.error)}}},
-                    {"terrains", terrains},
-                    {"perception_s", pooled.perception_s},
-                    {"wall_time_s", pooled.wall_time_s}};
+    json j = {{"scene", options.scene}, {"seeds", {first, first + static_cast<std::uint64_t>(options.terrains) - 1}},
+              {"stage", options.stage},
+              {"detection", {{"recall", pooled.recall}, {"precision", pooled.precision}, {"graspable", pooled.graspable},
+                             {"graspable_detected", pooled.graspable_detected}, {"detections", pooled.detections},
+                             {"matched", pooled.detections_matched}}},
+              {"contour_iou_median", pooled.contour_iou_median},
+              {"model", options.model},
+              {"surface_distance_median_m", optionalMetric(pooled.surface_distance_median)},
+              {"fit", {{"size_error_median", pooled.size_error_median}, {"center_error_median_m", pooled.center_error_median},
+                       {"error_function", solvers::toString(experiments::RockPerceptionSettings{}.fit.error)}}},
+              {"terrains", terrains},
+              {"perception_s", pooled.perception_s},
+              {"time_split_s", timeJson(pooled)},
+              {"wall_time_s", pooled.wall_time_s}};
+    if (options.stage == "cycle") j["grasp"] = graspJson(pooled, "");
+    if (options.stage == "cycle") j["grasp"].erase("stop");
     writeFileAtomically((fs::path(staging) / "summary.json").string(), [&](std::ostream& out) { out << j.dump(2) << "\n"; }, false);
   });
   return pooled;
 }
 
-}  // namespace
-
-RocksSummary runRocks(const RocksOptions& options) {
-  if (const std::string p = options.validate(); !p.empty()) throw InputError("rocks: " + p);
-  if (options.terrains > 1) return runTerrains(options);
-  return runTerrain(options);
+/// The rock (index into scene.rocks) whose pixels a detection's region overlaps most, or -1.
+int rockUnder(const experiments::RockDetection& d, const Image<std::uint16_t>& rock_ids, const TerrainScene& scene) {
+  std::map<std::uint16_t, int> overlap;
+  for (size_t p = 0; p < d.region.data.size() && p < rock_ids.data.size(); ++p)
+    if (d.region.data[p] && rock_ids.data[p]) ++overlap[rock_ids.data[p]];
+  std::uint16_t best = 0;
+  int most = 0;
+  for (const auto& [id, n] : overlap)
+    if (n > most) best = id, most = n;
+  for (size_t i = 0; i < scene.rocks.size(); ++i)
+    if (best && scene.rocks[i].mask_value == best) return static_cast<int>(i);
+  return -1;
 }
 
-namespace {
+json detectionsJson(const experiments::RockPerceptionResult& result, const experiments::RockPerceptionScores& scores,
+                    const TerrainScene& scene, RocksSummary& summary) {
+  json detections = json::array();
+  for (size_t k = 0; k < result.detections.size(); ++k) {
+    const experiments::RockDetection& d = result.detections[k];
+    const experiments::DetectionScore& ds = scores.detections[k];
+    const solvers::Superquadric& q = d.fit.superquadric;
+    const Eigen::AngleAxisd aa(q.T_world_sq.linear());
+    json j = {{"start", {d.start.u, d.start.v}},
+              {"contour", {{"status", perception::toString(d.contour.status)}, {"iterations", d.contour.iterations},
+                           {"pixels", d.contour.points.size()}}},
+              {"region_pixels", std::count(d.region.data.begin(), d.region.data.end(), 1)},
+              {"superquadric", {{"status", solvers::toString(d.fit.status)}, {"a_m", vec3(q.a)},
+                                {"e", {q.e.x(), q.e.y()}}, {"center_m", vec3(q.T_world_sq.translation())},
+                                {"rotation_axis_angle", vec3(aa.axis() * aa.angle())},
+                                {"rms_radial_m", d.fit.rms_radial_distance}, {"iterations", d.fit.iterations}}},
+              {"rock", ds.rock >= 0 ? json(scene.rocks[static_cast<size_t>(ds.rock)].id) : json(nullptr)},
+              {"iou", ds.iou}, {"matched", ds.matched}};
+    if (ds.rock >= 0) summary.ious.push_back(ds.iou);
+    if (d.surface.status != perception::DeformableSurfaceStatus::kNoData) {
+      j["surface"] = {{"iterations", d.surface.iterations}, {"volume_m3", d.surface.volume},
+                      {"center_of_mass_m", vec3(d.surface.center_of_mass)}, {"main_axis", vec3(d.surface.main_axis)}};
+      if (ds.surface_distance >= 0.0) {
+        j["surface_distance_m"] = ds.surface_distance;
+        summary.surface_distances.push_back(ds.surface_distance);
+      }
+    }
+    if (ds.size_error >= 0.0) {
+      j["size_error"] = ds.size_error, j["center_error_m"] = ds.center_error;
+      j["axis_errors"] = vec3(ds.axis_errors);
+      summary.size_errors.push_back(ds.size_error);
+      summary.center_errors.push_back(ds.center_error);
+    }
+    detections.push_back(j);
+  }
+  return detections;
+}
 
 RocksSummary runTerrain(const RocksOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const TerrainScene scene = loadTerrainScene(options.scene, options.seed);
-  const sim::RangeSensor sensor(scene);
-  const sim::RangeCapture capture = sensor.capture(0);
-  // Perception sees the range image and the sensor model only.
-  experiments::RockPerceptionSettings settings;
-  settings.surfaces = options.model == "surface";
-  const experiments::RockPerceptionResult result = experiments::perceiveRocks(capture.image, sensor.geometry(), settings);
-  // Scoring (ground truth from here on).
-  const experiments::RockPerceptionScores scores = experiments::scoreRockPerception(result, scene, capture.rock_ids);
+  const bool cycle = options.stage == "cycle";
+  experiments::RockCycleSettings settings;
+  settings.model = experiments::rockModelFromString(options.model);
+  settings.perception.surfaces = settings.model == experiments::RockModel::kSurface;
+  sim::SimulatedRockSite site(scene);
+  settings.grasp.jaw_radius = site.gripper().jaw_radius;
+  settings.grasp.open_angle = site.gripper().open_angle;
+  // Ground truth recorded at each capture, for scoring only: the cycle sees the range images.
+  std::vector<Image<std::uint16_t>> ids;
+  experiments::RockCycleRecorder recorder;
+  recorder.sensed = [&](int) { ids.push_back(site.lastRockIds()); };
+  experiments::RockCycleResult run;
+  if (cycle) {
+    run = experiments::runRockCycle(site, site, settings, recorder);
+  } else {
+    experiments::RockCycleStep step;
+    step.image = site.capture();
+    recorder.sensed(0);
+    step.perception = experiments::perceiveRocks(step.image, site.geometry(), settings.perception);
+    run.seconds_perception = step.perception.seconds_features + step.perception.seconds_selection +
+                             step.perception.seconds_contours + step.perception.seconds_fits + step.perception.seconds_surfaces;
+    run.steps.push_back(std::move(step));
+  }
+  const experiments::RockPerceptionResult& result = run.steps.front().perception;
+  const RangeImage& first_image = run.steps.front().image;
+  // Part I's scores: the first capture.
+  const experiments::RockPerceptionScores scores = experiments::scoreRockPerception(result, scene, ids.front());
 
   RocksSummary summary;
   summary.rocks = static_cast<int>(scene.rocks.size());
@@ -239,74 +210,126 @@ RocksSummary runTerrain(const RocksOptions& options) {
   summary.contour_iou_median = scores.contour_iou_median;
   summary.size_error_median = scores.size_error_median;
   summary.center_error_median = scores.center_error_median;
-  summary.perception_s = result.seconds_features + result.seconds_selection + result.seconds_contours + result.seconds_fits +
-                         result.seconds_surfaces;
   summary.surface_distance_median = scores.surface_distance_median;
+  summary.perception_s = run.seconds_perception;
+  summary.planning_s = run.seconds_planning;
+  summary.physics_wall_s = run.wall_seconds_gripper;
+  summary.physics_sim_s = run.seconds_gripper;
+  summary.grasps = run.grasps;
+  summary.holding = run.holding;
+
+  // Grasp scores (ground truth): graspable = part I's rule and the true geometry's plan clear of neighbours.
+  std::vector<bool> grasp_graspable(scene.rocks.size(), false), attempted(scene.rocks.size(), false);
+  std::vector<bool> picked(scene.rocks.size(), false);
+  std::vector<std::string> truth_plan(scene.rocks.size());
+  json attempts = json::array(), steps = json::array();
+  if (cycle) {
+    for (size_t i = 0; i < scene.rocks.size(); ++i) {
+      const planning::ClamshellGraspPlan p = experiments::truthGraspPlan(scene, static_cast<int>(i), settings.grasp);
+      truth_plan[i] = p.status == planning::GraspPlanStatus::kOk ? "ok" : p.reason;
+      grasp_graspable[i] = scores.rocks[i].graspable && p.status == planning::GraspPlanStatus::kOk;
+    }
+    size_t g = 0;
+    for (size_t s = 0; s < run.steps.size(); ++s) {
+      const experiments::RockCycleStep& step = run.steps[s];
+      json skipped = json::array();
+      for (const experiments::GraspCandidate& c : step.candidates) {
+        const int rock = rockUnder(step.perception.detections[static_cast<size_t>(c.detection)], ids[s], scene);
+        if (!c.skipped.empty())
+          skipped.push_back({{"detection", c.detection}, {"reason", c.skipped},
+                             {"rock", rock >= 0 ? json(scene.rocks[static_cast<size_t>(rock)].id) : json(nullptr)}});
+      }
+      json js = {{"step", s}, {"detections", step.perception.detections.size()}, {"skipped", skipped},
+                 {"planning_s", step.seconds_planning}};
+      if (step.chosen >= 0) {
+        const experiments::GraspCandidate& c = step.candidates[static_cast<size_t>(step.chosen)];
+        const int rock = rockUnder(step.perception.detections[static_cast<size_t>(c.detection)], ids[s], scene);
+        if (rock >= 0) attempted[static_cast<size_t>(rock)] = true;
+        const sim::GraspTruth& truth = site.grasps().at(g++);
+        json lifted = json::array();
+        for (int i : truth.picked) {
+          picked[static_cast<size_t>(i)] = true;
+          attempted[static_cast<size_t>(i)] = true;
+          lifted.push_back(scene.rocks[static_cast<size_t>(i)].id);
+        }
+        const Eigen::Vector3d o = c.plan.T_world_gripper.translation();
+        attempts.push_back(
+            {{"step", s}, {"detection", c.detection},
+             {"target", {{"center_of_mass_m", vec3(c.target.center_of_mass)}, {"main_axis", vec3(c.target.main_axis.normalized())},
+                         {"size_m", c.target.size}}},
+             {"plan", {{"gripper_m", vec3(o)}, {"yaw_rad", c.plan.yaw}, {"nominal_yaw_rad", c.plan.nominal_yaw},
+                       {"yaws_tried", c.plan.yaws_tried}}},
+             {"report", {{"status", toString(step.report.status)}, {"detail", step.report.detail}, {"seconds", step.report.seconds}}},
+             {"truth", {{"aimed_at", rock >= 0 ? json(scene.rocks[static_cast<size_t>(rock)].id) : json(nullptr)},
+                        {"lifted", lifted}, {"status", sim::toString(truth.execution.status)}, {"detail", truth.execution.detail},
+                        {"lifted_height_m", truth.execution.lifted_height},
+                        {"max_other_displacement_m", truth.execution.max_other_displacement},
+                        {"open_jaws_touched", truth.execution.open_jaws_touched}, {"wall_s", truth.execution.wall_seconds}}}});
+        js["grasp"] = attempts.size() - 1;
+      }
+      steps.push_back(js);
+    }
+    for (size_t i = 0; i < scene.rocks.size(); ++i) {
+      summary.grasp_graspable += grasp_graspable[i];
+      summary.grasp_attempted += grasp_graspable[i] && attempted[i];
+      summary.grasp_succeeded += grasp_graspable[i] && picked[i];
+      summary.lifted_rocks += picked[i];
+    }
+  }
 
   json rocks = json::array();
   for (const experiments::RockTruthScore& t : scores.rocks) {
     const Rock& r = scene.rocks[static_cast<size_t>(t.rock)];
-    rocks.push_back({{"id", r.id}, {"size_m", rockSize(r)}, {"height_m", rockHeight(r)}, {"burial", r.burial},
-                     {"visible_pixels", t.visible_pixels}, {"graspable", t.graspable}, {"detection", t.detection}});
-  }
-  json detections = json::array();
-  for (size_t k = 0; k < result.detections.size(); ++k) {
-    const experiments::RockDetection& d = result.detections[k];
-    const experiments::DetectionScore& ds = scores.detections[k];
-    const solvers::Superquadric& q = d.fit.superquadric;
-    const Vec3 c = q.T_world_sq.translation();
-    const Eigen::AngleAxisd aa(q.T_world_sq.linear());
-    json j = {{"start", {d.start.u, d.start.v}},
-              {"contour", {{"status", perception::toString(d.contour.status)}, {"iterations", d.contour.iterations},
-                           {"pixels", d.contour.points.size()}}},
-              {"region_pixels", std::count(d.region.data.begin(), d.region.data.end(), 1)},
-              {"superquadric", {{"status", solvers::toString(d.fit.status)}, {"a_m", {q.a.x(), q.a.y(), q.a.z()}},
-                                {"e", {q.e.x(), q.e.y()}}, {"center_m", {c.x(), c.y(), c.z()}},
-                                {"rotation_axis_angle", {aa.axis().x() * aa.angle(), aa.axis().y() * aa.angle(), aa.axis().z() * aa.angle()}},
-                                {"rms_radial_m", d.fit.rms_radial_distance}, {"iterations", d.fit.iterations}}},
-              {"rock", ds.rock >= 0 ? json(scene.rocks[static_cast<size_t>(ds.rock)].id) : json(nullptr)},
-              {"iou", ds.iou}, {"matched", ds.matched}};
-    if (ds.rock >= 0) summary.ious.push_back(ds.iou);
-    if (d.surface.status != perception::DeformableSurfaceStatus::kNoData) {
-      const Vec3& m = d.surface.center_of_mass;
-      j["surface"] = {{"iterations", d.surface.iterations}, {"volume_m3", d.surface.volume},
-                      {"center_of_mass_m", {m.x(), m.y(), m.z()}},
-                      {"main_axis", {d.surface.main_axis.x(), d.surface.main_axis.y(), d.surface.main_axis.z()}}};
-      if (ds.surface_distance >= 0.0) {
-        j["surface_distance_m"] = ds.surface_distance;
-        summary.surface_distances.push_back(ds.surface_distance);
-      }
+    json j = {{"id", r.id}, {"size_m", rockSize(r)}, {"height_m", rockHeight(r)}, {"burial", r.burial},
+              {"visible_pixels", t.visible_pixels}, {"graspable", t.graspable}, {"detection", t.detection}};
+    if (cycle) {
+      const auto i = static_cast<size_t>(t.rock);
+      j["grasp"] = {{"graspable", static_cast<bool>(grasp_graspable[i])}, {"truth_plan", truth_plan[i]},
+                    {"attempted", static_cast<bool>(attempted[i])}, {"picked", static_cast<bool>(picked[i])}};
     }
-    if (ds.size_error >= 0.0) {
-      j["size_error"] = ds.size_error, j["center_error_m"] = ds.center_error;
-      j["axis_errors"] = {ds.axis_errors.x(), ds.axis_errors.y(), ds.axis_errors.z()};
-      summary.size_errors.push_back(ds.size_error);
-      summary.center_errors.push_back(ds.center_error);
-    }
-    detections.push_back(j);
+    rocks.push_back(j);
   }
+  const json detections = detectionsJson(result, scores, scene, summary);
   json shadows = json::array();
   for (const perception::ShadowRegion& r : result.selection.shadows)
     shadows.push_back({{"pixels", r.pixels.size()}, {"verdict", perception::toString(r.verdict)},
                        {"implied_height_m", r.implied_height}, {"width_m", r.width},
-                       {"A_m", {r.A.x(), r.A.y(), r.A.z()}}, {"B_m", {r.B.x(), r.B.y(), r.B.z()}},
-                       {"light", {r.light.x(), r.light.y()}}});
+                       {"A_m", vec3(r.A)}, {"B_m", vec3(r.B)}, {"light", {r.light.x(), r.light.y()}}});
   size_t feature_pixels[3] = {0, 0, 0};
   for (const std::uint8_t k : result.features.kinds.data)
     for (int b = 0; b < 3; ++b) feature_pixels[b] += (k >> b) & 1;
 
   writeFolderAtomically(options.out, "summary.json", "rocks output", [&](const std::string& staging) {
     const fs::path dir(staging);
-    writeRangeImage(capture.image, (dir / "range").string());
+    writeRangeImage(first_image, (dir / "range").string());
+    const RangeSensorGeometry geometry = site.geometry();
     if (options.pictures) {
-      writePngRgb(featurePicture(capture.image, result.features), (dir / "features.png").string());
-      writePngRgb(selectionPicture(capture.image, sensor.geometry(), result.selection), (dir / "selection.png").string());
-      writePngRgb(contourPicture(capture.image, result), (dir / "contours.png").string());
-      writePngRgb(superquadricPicture(capture.image, sensor.geometry(), result), (dir / "superquadrics.png").string());
-      if (settings.surfaces) writePngRgb(surfacePicture(capture.image, sensor.geometry(), result), (dir / "surfaces.png").string());
+      writePngRgb(featurePicture(first_image, result.features), (dir / "features.png").string());
+      writePngRgb(selectionPicture(first_image, geometry, result.selection), (dir / "selection.png").string());
+      writePngRgb(contourPicture(first_image, result), (dir / "contours.png").string());
+      writePngRgb(superquadricPicture(first_image, geometry, result), (dir / "superquadrics.png").string());
+      if (settings.perception.surfaces) writePngRgb(surfacePicture(first_image, geometry, result), (dir / "surfaces.png").string());
+      if (cycle) {
+        // The grasps in order, then what the last capture left and why.
+        std::vector<Image<Rgb8>> tiles;
+        size_t a = 0;
+        for (const experiments::RockCycleStep& step : run.steps) {
+          if (step.chosen < 0) continue;
+          const bool held = step.report.status == GraspReport::kHolding;
+          tiles.push_back(graspTile(step, step.chosen, geometry, settings.grasp,
+                                    "#" + std::to_string(++a) + " " + toString(step.report.status),
+                                    held ? Rgb8{80, 240, 80} : Rgb8{250, 80, 80}));
+        }
+        const experiments::RockCycleStep& last = run.steps.back();
+        for (size_t k = 0; k < last.candidates.size(); ++k)
+          if (!last.candidates[k].skipped.empty() && last.candidates[k].has_model)
+            tiles.push_back(graspTile(last, static_cast<int>(k), geometry, settings.grasp,
+                                      "left: " + std::string(planning::toString(last.candidates[k].plan.status)), {250, 220, 60}));
+        if (!tiles.empty()) writePngRgb(contactSheet(tiles, 4, 1), (dir / "grasps.png").string());
+      }
     }
     summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const json j = {
+    json j = {
         {"scene", options.scene},
         {"seed", scene.seed},
         {"stage", options.stage},
@@ -315,22 +338,35 @@ RocksSummary runTerrain(const RocksOptions& options) {
                        {"matched", scores.detections_matched}}},
         {"contour_iou_median", scores.contour_iou_median},
         {"model", options.model},
-        {"surface_distance_median_m", scores.surface_distance_median >= 0.0 ? json(scores.surface_distance_median) : json(nullptr)},
+        {"surface_distance_median_m", optionalMetric(scores.surface_distance_median)},
         {"fit", {{"size_error_median", scores.size_error_median}, {"center_error_median_m", scores.center_error_median},
-                 {"error_function", solvers::toString(experiments::RockPerceptionSettings{}.fit.error)}}},
+                 {"error_function", solvers::toString(settings.perception.fit.error)}}},
         {"rocks", rocks},
         {"detections", detections},
         {"features", {{"regions", result.features.regions.size()}, {"shadow_pixels", feature_pixels[0]},
                       {"discontinuity_pixels", feature_pixels[1]}, {"normal_pixels", feature_pixels[2]}}},
         {"selection", {{"shadows", shadows}, {"starts", result.selection.starts.size()}}},
-        {"time_split_s", {{"features", result.seconds_features}, {"selection", result.seconds_selection},
-                          {"contours", result.seconds_contours}, {"fits", result.seconds_fits}}},
+        {"perception_time_split_s", {{"features", result.seconds_features}, {"selection", result.seconds_selection},
+                                     {"contours", result.seconds_contours}, {"fits", result.seconds_fits},
+                                     {"surfaces", result.seconds_surfaces}}},
+        {"time_split_s", timeJson(summary)},
         {"wall_time_s", summary.wall_time_s}};
+    if (cycle) {
+      j["grasp"] = graspJson(summary, experiments::toString(run.stop));
+      j["attempts"] = attempts;
+      j["cycle"] = steps;
+    }
     writeFileAtomically((dir / "summary.json").string(), [&](std::ostream& out) { out << j.dump(2) << "\n"; }, false);
   });
   return summary;
 }
 
 }  // namespace
+
+RocksSummary runRocks(const RocksOptions& options) {
+  if (const std::string p = options.validate(); !p.empty()) throw InputError("rocks: " + p);
+  if (options.terrains > 1) return runTerrains(options);
+  return runTerrain(options);
+}
 
 }  // namespace tactex

@@ -1,9 +1,11 @@
 #pragma once
-// tactex rocks --scene S --out D [--seed K] --stage perception (rock sampling issue, part I): one
-// capture of a terrain scene by the paper's range sensor, then the perception chain
-// (experiments/rock_perception.hpp): features (Sec. 2), selection (Sec. 5), deformable contours
-// (Sec. 3.1), superquadrics (Sec. 3.2). Writes the paper's pictures and summary.json, scored against
-// the scene's ground truth. notebooks_docs/rocks.md.
+// tactex rocks --scene S --out D [--seed K] [--model superquadric|surface] [--stage perception|cycle]
+// (rock sampling issues): the paper's range sensor over a simulated terrain, the perception chain
+// (experiments/rock_perception.hpp: features, selection, contours, superquadrics or deformable
+// surfaces) and, for the cycle, clam-shell grasps one rock after another in MuJoCo, sensing again
+// after each (experiments/rock_cycle.hpp, sim/rock_site.hpp). Writes the paper's pictures, a
+// contact sheet of the grasps and summary.json, scored against the scene's ground truth.
+// notebooks_docs/rocks.md.
 
 #include <cstdint>
 #include <optional>
@@ -16,7 +18,8 @@ struct RocksOptions {
   std::string scene;                  // terrain scene (tactex-scene/2)
   std::string out;                    // output folder (replaced when complete)
   std::optional<std::uint64_t> seed;  // overrides the scene's seed (sand, rocks, sensor noise)
-  std::string stage = "perception";   // how far the cycle goes
+  std::string stage = "cycle";        // perception: the first capture's perception only; cycle: grasp
+                                      // one rock after another, sensing again after each (part II)
   int terrains = 1;                   // > 1: that many terrains, seeds seed, seed + 1, ... (pooled scores)
   std::string model = "superquadric";  // or surface: deformable surfaces too (rock paper Sec. 4)
   bool pictures = true;
@@ -32,6 +35,10 @@ struct RocksSummary {
   // Per detection, for pooling over terrains: IoU (detections on a rock), size and centre errors (matched, fitted).
   std::vector<double> ious, size_errors, center_errors, surface_distances;
   double surface_distance_median = -1.0;  // m (-1: no surfaces)
+  // The cycle (stage cycle): perception_s then sums every capture's perception.
+  int grasp_graspable = 0, grasp_attempted = 0, grasp_succeeded = 0;  // rocks (ground truth)
+  int grasps = 0, holding = 0, lifted_rocks = 0;  // grasps executed, came up holding, rocks lifted in all
+  double planning_s = 0.0, physics_wall_s = 0.0, physics_sim_s = 0.0;
 };
 
 /// Throws InputError naming the file for a missing or malformed scene; nothing is written then. With

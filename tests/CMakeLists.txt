@@ -40,7 +40,7 @@ tactex_module_tests(solvers LIBS tactex::solvers)
 tactex_module_tests(sim LIBS tactex::sim)
 tactex_module_tests(perception LIBS tactex::perception tactex::sim)  # sim only makes test data
 tactex_module_tests(planning LIBS tactex::planning)
-tactex_module_tests(experiments LIBS tactex::experiments)
+tactex_module_tests(experiments LIBS tactex::experiments tactex::sim)  # sim only provides the rock cycle's world
 tactex_module_tests(apps LIBS tactex::models)
 target_link_libraries(tactex_apps_tests PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(tactex_experiments_tests PRIVATE yaml-cpp)  # reads the experiment presets

@@ -77,6 +77,23 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
           if (object.region(u, v)) object.points.push_back(image.point(u, v).cast<double>());
     }
     d.region = object.region;
+    // One object found twice: each start lies in the other's region, or the regions overlap by half
+    // (IoU >= 0.5; two starts on one rock whose regions each miss the other's start). The earlier
+    // (the stronger start: shadows first, larger first) is kept.
+    const bool again = std::any_of(r.detections.begin(), r.detections.end(), [&](const RockDetection& o) {
+      if (o.region(d.start.u, d.start.v) != 0 && d.region(o.start.u, o.start.v) != 0) return true;
+      size_t both = 0, either = 0;
+      for (size_t p = 0; p < d.region.data.size(); ++p) {
+        both += d.region.data[p] && o.region.data[p];
+        either += d.region.data[p] || o.region.data[p];
+      }
+      return either > 0 && 2 * both >= either;
+    });
+    if (again) {
+      r.seconds_contours += since(t);
+      ++r.duplicates;
+      continue;
+    }
     // The superquadric describes the object's exposed part: its measured points above the terrain,
     // closed below by their footprint on it (every footprint_stride-th one: the bottom is a plane).
     const perception::TerrainCut object_cut =
@@ -93,15 +110,6 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
       d.surface = perception::fitDeformableSurface(surfacePoints(image, d.region, settings.surface_ring), r.skeleton.polylines,
                                                    d.fit.superquadric.T_world_sq.translation(), settings.surface);
       r.seconds_surfaces += since(t);
-    }
-    // One object found twice: each start lies in the other's region. The earlier (the stronger
-    // start: shadows first, larger first) is kept.
-    const bool again = std::any_of(r.detections.begin(), r.detections.end(), [&](const RockDetection& o) {
-      return o.region(d.start.u, d.start.v) != 0 && d.region(o.start.u, o.start.v) != 0;
-    });
-    if (again) {
-      ++r.duplicates;
-      continue;
     }
     r.detections.push_back(std::move(d));
   }

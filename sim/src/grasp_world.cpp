@@ -256,11 +256,14 @@ std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_grippe
   return x.str();
 }
 
-GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, int rock_index, const Isometry3& T_world_gripper,
-                                           const GraspExecutionSettings& s) {
+namespace {
+
+/// The grasp simulated; rock_index -1: the target is whichever rock rose most by the end of the lift.
+GraspExecutionResult simulateGrasp(const TerrainScene& scene, int rock_index, const Isometry3& T_world_gripper,
+                                   const GraspExecutionSettings& s) {
   if (const std::string problem = s.validate(); !problem.empty())
     throw std::invalid_argument("GraspExecutionSettings: " + problem);
-  if (rock_index < 0 || static_cast<size_t>(rock_index) >= scene.rocks.size())
+  if (rock_index < -1 || rock_index >= static_cast<int>(scene.rocks.size()))
     throw std::invalid_argument("executeClamshellGrasp: rock index " + std::to_string(rock_index) +
                                 " is not in the scene's " + std::to_string(scene.rocks.size()) + " rocks");
   if (!T_world_gripper.matrix().allFinite()) throw std::invalid_argument("executeClamshellGrasp: non-finite pose");
@@ -279,13 +282,12 @@ GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, int rock_i
   const int jaw_act[2] = {mj_name2id(M, mjOBJ_ACTUATOR, kJawJoints[0]), mj_name2id(M, mjOBJ_ACTUATOR, kJawJoints[1])};
   std::vector<int> bodies;
   for (size_t i = 0; i < scene.rocks.size(); ++i) bodies.push_back(mj_name2id(M, mjOBJ_BODY, rockBody(i).c_str()));
-  const int target_body = bodies[static_cast<size_t>(rock_index)];
+  const size_t n_rocks = bodies.size();
   mj_forward(M, D);
   std::vector<Eigen::Vector3d> com0;
   for (int b : bodies) com0.push_back(bodyCom(D, b));
 
   GraspExecutionResult result;
-  result.rock = rock_index;
   const double dt = M->opt.timestep;
   const double weight_offset = totalGripperMass(s) * kGravity / kLiftGain;  // feed-forward of the weight
   const double half_open = 0.5 * s.open_angle;
@@ -322,7 +324,9 @@ GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, int rock_i
   };
   result.open_jaws_touched = jawTouchesRock();
   run(s.settle_time, [&](double) { result.open_jaws_touched |= jawTouchesRock(); });
-  const double z_start = bodyCom(D, target_body).z();
+  std::vector<double> z_start(n_rocks);
+  for (size_t i = 0; i < n_rocks; ++i) z_start[i] = bodyCom(D, bodies[i]).z();
+  auto risen = [&](size_t i) { return bodyCom(D, bodies[i]).z() - z_start[i]; };
   // Close.
   run(s.close_time, [&](double share) { close_share = share; });
   run(0.1, nothing);
@@ -333,26 +337,52 @@ GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, int rock_i
   run(rise / s.lift_speed, [&](double share) { lift_target = share * rise; });
   run(0.2, nothing);
   const double threshold = s.success_fraction * s.lift;
-  auto risen = [&]() { return bodyCom(D, target_body).z() - z_start; };
-  result.max_lifted_height = risen();
-  const bool lifted = risen() >= threshold;
+  // Every rock: up at the end of the lift, and still up throughout the hold.
+  std::vector<char> up(n_rocks, 0), stayed(n_rocks, 0);
+  std::vector<double> max_rise(n_rocks, 0.0), held(n_rocks, 0.0);
+  for (size_t i = 0; i < n_rocks; ++i) {
+    max_rise[i] = risen(i);
+    up[i] = stayed[i] = max_rise[i] >= threshold;
+  }
+  int target = rock_index;
+  if (target < 0 && n_rocks > 0)
+    target = static_cast<int>(std::max_element(max_rise.begin(), max_rise.end()) - max_rise.begin());
   // Hold.
-  bool dropped = false;
   run(s.hold, [&](double) {
-    const double h = risen();
-    result.max_lifted_height = std::max(result.max_lifted_height, h);
-    if (h < threshold) dropped = true;
-    if (lifted && !dropped) result.held_seconds += dt;
+    for (size_t i = 0; i < n_rocks; ++i) {
+      const double h = risen(i);
+      max_rise[i] = std::max(max_rise[i], h);
+      if (h < threshold) stayed[i] = 0;
+      if (stayed[i]) held[i] += dt;
+    }
   });
-  result.lifted_height = risen();
-  result.max_lifted_height = std::max(result.max_lifted_height, result.lifted_height);
-  if (result.lifted_height < threshold) dropped = true;
+  for (size_t i = 0; i < n_rocks; ++i) {
+    max_rise[i] = std::max(max_rise[i], risen(i));
+    if (risen(i) < threshold) stayed[i] = 0;
+    if (up[i] && stayed[i] && !diverged) result.lifted_rocks.push_back(static_cast<int>(i));
+  }
+  result.rock = target;
+  const bool lifted = target >= 0 && up[static_cast<size_t>(target)];
+  const bool dropped = target >= 0 && !stayed[static_cast<size_t>(target)];
+  if (target >= 0) {
+    const auto t = static_cast<size_t>(target);
+    result.lifted_height = risen(t);
+    result.max_lifted_height = max_rise[t];
+    result.held_seconds = held[t];
+  }
 
   result.seconds = D->time;
-  for (size_t i = 0; i < bodies.size(); ++i) {
+  for (size_t i = 0; i < n_rocks; ++i) {
     const double d = (bodyCom(D, bodies[i]) - com0[i]).norm();
     result.displacement.push_back(d);
-    if (static_cast<int>(i) != rock_index) result.max_other_displacement = std::max(result.max_other_displacement, d);
+    if (static_cast<int>(i) != target) result.max_other_displacement = std::max(result.max_other_displacement, d);
+    const int b = bodies[i];
+    Isometry3 T = Isometry3::Identity();
+    T.translation() = Vec3(D->xpos[3 * b], D->xpos[3 * b + 1], D->xpos[3 * b + 2]);
+    T.linear() = Eigen::Quaterniond(D->xquat[4 * b], D->xquat[4 * b + 1], D->xquat[4 * b + 2], D->xquat[4 * b + 3])
+                     .normalized()
+                     .toRotationMatrix();
+    result.final_poses.push_back(T);
   }
   std::ostringstream detail;
   detail << std::setprecision(3);
@@ -360,6 +390,9 @@ GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, int rock_i
   if (diverged) {
     result.status = GraspExecutionResult::kFailed;
     detail << "MuJoCo's simulation diverged or ran out of contact space";
+  } else if (target < 0) {
+    result.status = GraspExecutionResult::kMissed;
+    detail << "no rock in the scene";
   } else if (!lifted) {
     result.status = GraspExecutionResult::kMissed;
     detail << "the rock rose " << 1000 * result.max_lifted_height << " mm of the " << 1000 * threshold
@@ -371,9 +404,25 @@ GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, int rock_i
     result.status = GraspExecutionResult::kLifted;
     detail << "the rock rose " << 1000 * result.lifted_height << " mm and was held " << s.hold << " s";
   }
+  if (result.lifted_rocks.size() > 1) detail << " (" << result.lifted_rocks.size() << " rocks lifted together)";
   result.detail = detail.str();
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
+}
+
+}  // namespace
+
+GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, int rock_index, const Isometry3& T_world_gripper,
+                                           const GraspExecutionSettings& settings) {
+  if (rock_index < 0 || static_cast<size_t>(rock_index) >= scene.rocks.size())
+    throw std::invalid_argument("executeClamshellGrasp: rock index " + std::to_string(rock_index) +
+                                " is not in the scene's " + std::to_string(scene.rocks.size()) + " rocks");
+  return simulateGrasp(scene, rock_index, T_world_gripper, settings);
+}
+
+GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, const Isometry3& T_world_gripper,
+                                           const GraspExecutionSettings& settings) {
+  return simulateGrasp(scene, -1, T_world_gripper, settings);
 }
 
 }  // namespace tactex::sim

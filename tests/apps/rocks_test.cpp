@@ -1,6 +1,6 @@
-// `tactex rocks --stage perception` on the default terrain: the range capture, the pictures and a
-// summary whose selection is scored against the scene's truth; bad scenes fail with one line and
-// write nothing.
+// `tactex rocks` on the default terrain: the perception stage (the range capture, the pictures and a
+// summary scored against the scene's truth) and the whole cycle (grasps one rock after another, their
+// contact sheet and the grasp scores); bad scenes fail with one line and write nothing.
 
 #include "run_tactex.hpp"
 
@@ -21,7 +21,7 @@ namespace {
 TEST(Rocks, ThePerceptionStageWritesTheRangeImagesPicturesAndAScoredSummary) {
   const fs::path out = fs::path(test::scratchFolder("rocks_perception")) / "run";
   const std::string scene = test::sourcePath("configs/scenes/rocks.yaml");
-  const CommandResult run = tactex("rocks --scene " + scene + " --out " + out.string() + " --seed 4");
+  const CommandResult run = tactex("rocks --scene " + scene + " --out " + out.string() + " --seed 4 --stage perception");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   for (const char* f : {"summary.json", "features.png", "selection.png", "range/x.png", "range/status.png", "range/range.yaml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
@@ -46,7 +46,7 @@ TEST(Rocks, ThePerceptionStageWritesTheRangeImagesPicturesAndAScoredSummary) {
   for (const char* f : {"contours.png", "superquadrics.png"}) EXPECT_TRUE(fs::exists(out / f)) << f;
   // The same seed, the same numbers.
   const fs::path again = fs::path(test::scratchFolder("rocks_perception_again")) / "run";
-  ASSERT_EQ(tactex("rocks --scene " + scene + " --out " + again.string() + " --seed 4 --no-pictures").exit_code, 0);
+  ASSERT_EQ(tactex("rocks --scene " + scene + " --out " + again.string() + " --seed 4 --no-pictures --stage perception").exit_code, 0);
   std::ifstream in2(again / "summary.json");
   const json s2 = json::parse(in2);
   EXPECT_EQ(s2["detections"], s["detections"]);
@@ -71,12 +71,68 @@ TEST(Rocks, SeveralTerrainsPoolTheirScores) {
   EXPECT_NEAR(s["detection"]["recall"].get<double>(), static_cast<double>(detected) / graspable, 1e-12);
   EXPECT_TRUE(fs::exists(out / "terrains/seed_3/contours.png"));   // pictures of the first terrain only
   EXPECT_FALSE(fs::exists(out / "terrains/seed_4/contours.png"));
+  // The cycle's grasp scores pool too.
+  int grasp_graspable = 0, succeeded = 0;
+  for (const json& t : s["terrains"])
+    grasp_graspable += t["grasp"]["graspable"].get<int>(), succeeded += t["grasp"]["succeeded"].get<int>();
+  EXPECT_EQ(s["grasp"]["graspable"].get<int>(), grasp_graspable);
+  EXPECT_EQ(s["grasp"]["succeeded"].get<int>(), succeeded);
+}
+
+TEST(Rocks, TheCyclePicksRocksOneAfterAnotherAndScoresTheGrasps) {
+  const fs::path out = fs::path(test::scratchFolder("rocks_cycle")) / "run";
+  const std::string scene = test::sourcePath("configs/scenes/rocks.yaml");
+  const CommandResult run = tactex("rocks --scene " + scene + " --out " + out.string() + " --seed 5");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("grasp success"), std::string::npos) << run.output;
+  for (const char* f : {"summary.json", "grasps.png", "contours.png", "superquadrics.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream in(out / "summary.json");
+  const json s = json::parse(in);
+  EXPECT_EQ(s["stage"], "cycle");
+  const json& g = s["grasp"];
+  // Seed 5 (measured): 4 graspable rocks (2-8 cm, buried <= 30 %, clear of neighbours), 4 picked.
+  EXPECT_GE(g["graspable"].get<int>(), 3) << g.dump();
+  EXPECT_GE(g["succeeded"].get<int>(), g["graspable"].get<int>() - 1) << g.dump();
+  EXPECT_LE(g["succeeded"].get<int>(), g["attempted"].get<int>());
+  EXPECT_LE(g["attempted"].get<int>(), g["graspable"].get<int>());
+  EXPECT_EQ(g["grasps"].get<size_t>(), s["attempts"].size());
+  EXPECT_EQ(s["cycle"].size(), s["attempts"].size() + 1);  // a capture after every grasp
+  EXPECT_EQ(g["stop"], "nothing_left");
+  // Each rock's verdict agrees with the counts; a picked rock was lifted by some attempt.
+  int graspable = 0, picked = 0;
+  for (const json& r : s["rocks"]) {
+    graspable += r["grasp"]["graspable"].get<bool>();
+    picked += r["grasp"]["graspable"].get<bool>() && r["grasp"]["picked"].get<bool>();
+    if (!r["grasp"]["graspable"].get<bool>() && r["graspable"].get<bool>()) {
+      EXPECT_NE(r["grasp"]["truth_plan"].get<std::string>().find("hits a neighbour"), std::string::npos) << r.dump();
+    }
+  }
+  EXPECT_EQ(graspable, g["graspable"].get<int>());
+  EXPECT_EQ(picked, g["succeeded"].get<int>());
+  for (const json& a : s["attempts"]) {
+    EXPECT_TRUE(a["report"]["status"] == "holding" || a["report"]["status"] == "empty") << a.dump();
+    EXPECT_EQ(a["report"]["status"] == "holding", !a["truth"]["lifted"].empty()) << a.dump();
+  }
+  EXPECT_GT(s["time_split_s"]["physics_wall"].get<double>(), 0.0);
+  EXPECT_GT(s["time_split_s"]["cycle_excluding_physics_per_grasp"].get<double>(), 0.0);
+  // The same seed, the same grasps.
+  const fs::path again = fs::path(test::scratchFolder("rocks_cycle_again")) / "run";
+  ASSERT_EQ(tactex("rocks --scene " + scene + " --out " + again.string() + " --seed 5 --no-pictures").exit_code, 0);
+  std::ifstream in2(again / "summary.json");
+  const json s2 = json::parse(in2);
+  EXPECT_EQ(s2["grasp"], s["grasp"]);
+  ASSERT_EQ(s2["attempts"].size(), s["attempts"].size());
+  for (size_t k = 0; k < s["attempts"].size(); ++k) {
+    EXPECT_EQ(s2["attempts"][k]["plan"], s["attempts"][k]["plan"]);
+    EXPECT_EQ(s2["attempts"][k]["truth"]["lifted"], s["attempts"][k]["truth"]["lifted"]);
+  }
 }
 
 TEST(Rocks, TheSurfaceModelAddsDeformableSurfacesScoredAgainstTheTrueRocks) {
   const fs::path out = fs::path(test::scratchFolder("rocks_surface")) / "run";
   const CommandResult run =
-      tactex("rocks --scene " + test::sourcePath("configs/scenes/rocks.yaml") + " --out " + out.string() + " --model surface");
+      tactex("rocks --scene " + test::sourcePath("configs/scenes/rocks.yaml") + " --out " + out.string() + " --model surface --stage perception");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(fs::exists(out / "surfaces.png"));
   std::ifstream in(out / "summary.json");

@@ -52,6 +52,31 @@ TEST(GraspWorld, CentredGraspLiftsAndHoldsTheRock) {
               1000 * r.lifted_height, r.seconds, r.steps, r.wall_seconds);
 }
 
+TEST(GraspWorld, WithoutATargetTheLiftedRockIsFound) {
+  // As a gripper runs it: not told which rock is meant. The second rock stays; the first is the one
+  // that rose, and the final poses say where each ended.
+  test::RockPlacement p;
+  p.a = Eigen::Vector3d(0.02, 0.015, 0.0125);
+  test::RockPlacement n = p;
+  n.x = 0.08;
+  const TerrainScene scene = test::flatTerrain({p, n});
+  const Vec3 c = rockCenter(scene.rocks[0]);
+  const GraspExecutionResult r = executeClamshellGrasp(scene, gripperAt(scene, c.x(), c.y()));
+  EXPECT_EQ(r.status, GraspExecutionResult::kLifted) << r.detail;
+  EXPECT_EQ(r.rock, 0);
+  EXPECT_EQ(r.lifted_rocks, std::vector<int>{0});
+  ASSERT_EQ(r.final_poses.size(), 2u);
+  EXPECT_GE(r.final_poses[0].translation().z() - scene.rocks[0].T_world_rock.translation().z(), 0.045);
+  EXPECT_LT((r.final_poses[1].translation() - scene.rocks[1].T_world_rock.translation()).norm(), 0.002);
+  // The same grasp told its target gives the same outcome.
+  const GraspExecutionResult told = executeClamshellGrasp(scene, 0, gripperAt(scene, c.x(), c.y()));
+  EXPECT_EQ(told.lifted_height, r.lifted_height);
+  // Beside both rocks: nothing lifted, the target is whichever rose most, and it missed.
+  const GraspExecutionResult none = executeClamshellGrasp(scene, gripperAt(scene, c.x(), c.y() + 0.10));
+  EXPECT_EQ(none.status, GraspExecutionResult::kMissed) << none.detail;
+  EXPECT_TRUE(none.lifted_rocks.empty());
+}
+
 TEST(GraspWorld, GraspBesideTheRockMisses) {
   const TerrainScene scene = oneRock();
   const Vec3 c = rockCenter(scene.rocks[0]);

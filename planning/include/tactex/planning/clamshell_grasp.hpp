@@ -50,7 +50,9 @@ struct ClamshellGraspSettings {
   double max_tilt = 75.0 * kClamshellDeg;  // rad: a main axis steeper than this above the horizontal
                                       // has no usable horizontal direction; the nominal yaw is then 0
   std::vector<double> yaw_candidates = {15.0 * kClamshellDeg, -15.0 * kClamshellDeg, 30.0 * kClamshellDeg,
-                                        -30.0 * kClamshellDeg, 90.0 * kClamshellDeg};
+                                        -30.0 * kClamshellDeg, 45.0 * kClamshellDeg, -45.0 * kClamshellDeg,
+                                        60.0 * kClamshellDeg, -60.0 * kClamshellDeg, 75.0 * kClamshellDeg,
+                                        -75.0 * kClamshellDeg, 90.0 * kClamshellDeg};
                                       // rad, offsets from the nominal yaw tried in order when it
                                       // collides (yaws equal modulo pi to one tried are skipped)
   double min_size = 0.02, max_size = 0.08;  // m: objects the gripper takes (max_size <= 2 jaw_radius)

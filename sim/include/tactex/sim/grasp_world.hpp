@@ -69,6 +69,9 @@ struct GraspExecutionResult {
   std::vector<double> displacement;  // m, every rock's centre-of-mass displacement (scene order)
                                      // from its scene pose to the end (settling included)
   double max_other_displacement = 0.0;  // m, largest displacement among the other rocks
+  std::vector<int> lifted_rocks;      // every rock up at the end of the lift and through the hold
+                                      // (scene order; two when the jaws took a neighbour too)
+  std::vector<Isometry3> final_poses;  // T_world_rock of every rock at the end (scene order)
   bool open_jaws_touched = false;  // the open jaws touched a rock where they were placed (before
                                    // closing): a pose the planner should not have produced
   std::string detail;
@@ -81,6 +84,12 @@ const char* toString(GraspExecutionResult::Status status);
 /// an empty heightfield; std::runtime_error when MuJoCo rejects the model.
 GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, int rock_index,
                                            const Isometry3& T_world_gripper,
+                                           const GraspExecutionSettings& settings = {});
+
+/// The same grasp without a designated target, as a gripper would run it: the target is the rock
+/// that rose most by the end of the lift (result.rock; -1 only for a scene without rocks), the
+/// status is that rock's, and lifted_rocks says what the jaws hold.
+GraspExecutionResult executeClamshellGrasp(const TerrainScene& scene, const Isometry3& T_world_gripper,
                                            const GraspExecutionSettings& settings = {});
 
 /// The generated MuJoCo model (MJCF text) of the grasp, for inspection.
