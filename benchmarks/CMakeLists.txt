@@ -33,5 +33,5 @@ tactex_warnings(tactex_bench_planning)
 
 # The rock paper's perception: superquadric fits (both error functions) and features + selection + contours.
 add_executable(tactex_bench_rocks bench_rocks.cpp)
-target_link_libraries(tactex_bench_rocks PRIVATE tactex::perception tactex::sim tactex_test_fixtures benchmark::benchmark)
+target_link_libraries(tactex_bench_rocks PRIVATE tactex::experiments tactex::sim tactex_test_fixtures benchmark::benchmark)
 tactex_warnings(tactex_bench_rocks)

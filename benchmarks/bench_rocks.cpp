@@ -1,5 +1,6 @@
-// The rock paper's perception, single thread: the superquadric fit (Sec. 3.2) and, at the end, features
-// + selection + contours on one range image (Sec. 2, 5, 3.1).
+// The rock paper's perception, single thread: the superquadric fit (Sec. 3.2), features + selection +
+// contours on one range image (Sec. 2, 5, 3.1) and, at the end, one step of the whole cycle without
+// physics (perception, measured sand, grasp plans).
 //
 // Superquadric fit of a rock seen from above (rock paper Sec. 3.2, Eq. (5)-(6)):
 //
@@ -17,6 +18,7 @@
 
 #include <tactex/solvers/superquadric_fit.hpp>
 
+#include <tactex/experiments/rock_cycle.hpp>
 #include <tactex/models/mesh.hpp>
 #include <tactex/models/terrain_io.hpp>
 #include <tactex/perception/rock_contour.hpp>
@@ -143,6 +145,44 @@ void BM_RockFeaturesSelectionContours(benchmark::State& bench) {
 BENCHMARK(BM_RockFeatures)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RockSelection)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RockFeaturesSelectionContours)->Unit(benchmark::kMillisecond);
+
+// ---- One step of the whole cycle without physics (the issue's <= 1 s per rock) ------------------
+// What the cycle computes between a capture and a grasp, on the default terrain's first capture:
+// perceiveRocks (features, selection, contours, fits; with the surface model also skeletons and
+// deformable surfaces), sandFromRange and planGrasps (models, obstacles, a plan for every detection).
+// The cycle runs this once per grasp, so its time is the time per rock; the simulated sensor and the
+// MuJoCo grasp (physics, ~1 s per grasp) are not in it: BM_RangeCapture times the sensor.
+
+void BM_RockCycleStep(benchmark::State& bench, experiments::RockModel model) {
+  RangeSensorGeometry g;
+  const sim::RangeCapture& c = terrainCapture(&g);
+  experiments::RockCycleSettings settings;
+  settings.model = model;
+  settings.perception.surfaces = model == experiments::RockModel::kSurface;
+  size_t detections = 0, planned = 0;
+  for (auto _ : bench) {
+    const experiments::RockPerceptionResult r = experiments::perceiveRocks(c.image, g, settings.perception);
+    const Heightfield sand = experiments::sandFromRange(c.image, r.detections, settings.sand);
+    const std::vector<experiments::GraspCandidate> candidates = experiments::planGrasps(r, sand, settings);
+    detections = r.detections.size();
+    planned = static_cast<size_t>(std::count_if(candidates.begin(), candidates.end(), [](const experiments::GraspCandidate& k) {
+      return k.has_model && k.plan.status == planning::GraspPlanStatus::kOk;
+    }));
+  }
+  bench.counters["detections"] = static_cast<double>(detections);
+  bench.counters["plans_ok"] = static_cast<double>(planned);
+}
+
+void BM_RangeCapture(benchmark::State& bench) {
+  static const TerrainScene scene = loadTerrainScene(test::sourcePath("configs/scenes/rocks.yaml"));
+  static const sim::RangeSensor sensor(scene);
+  std::uint64_t frame = 0;
+  for (auto _ : bench) benchmark::DoNotOptimize(sensor.capture(frame++).image.z.data.data());
+}
+
+BENCHMARK_CAPTURE(BM_RockCycleStep, superquadric, experiments::RockModel::kSuperquadric)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RockCycleStep, surface, experiments::RockModel::kSurface)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RangeCapture)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

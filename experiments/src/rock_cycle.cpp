@@ -26,6 +26,22 @@ double horizontalGap(const TriangleMesh& mesh, const Eigen::Vector3d& c) {
   return best;
 }
 
+/// Whether p lies inside a closed, outward mesh: its winding number (the triangles' solid angles seen
+/// from p, Van Oosterom & Strackee 1983, summed over 4 pi) is about 1 inside and 0 outside.
+bool insideClosedMesh(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
+  double solid = 0.0;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.vertices[static_cast<size_t>(t[0])].cast<double>() - p;
+    const Eigen::Vector3d b = mesh.vertices[static_cast<size_t>(t[1])].cast<double>() - p;
+    const Eigen::Vector3d c = mesh.vertices[static_cast<size_t>(t[2])].cast<double>() - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double num = a.dot(b.cross(c));
+    const double den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+    solid += 2.0 * std::atan2(num, den);
+  }
+  return solid > 2.0 * kPi;  // winding number > 1/2
+}
+
 }  // namespace
 
 const char* toString(RockModel model) { return model == RockModel::kSurface ? "surface" : "superquadric"; }
@@ -131,6 +147,10 @@ std::vector<GraspCandidate> planGrasps(const RockPerceptionResult& perception, c
     c.isolation = std::numeric_limits<double>::infinity();
     for (size_t j = 0; j < out.size(); ++j) {
       if (j == k || !out[j].has_model) continue;
+      // Two detections of one rock (each a part of it, overlapping less than duplicates do): a
+      // centre inside the other's model. Not an obstacle to each other.
+      if (insideClosedMesh(out[j].model, c.target.center_of_mass) || insideClosedMesh(c.model, out[j].target.center_of_mass))
+        continue;
       neighbours.push_back({obstacles[j], "detection " + std::to_string(j)});
       c.isolation = std::min(c.isolation, horizontalGap(out[j].model, c.target.center_of_mass));
     }
@@ -142,8 +162,9 @@ std::vector<GraspCandidate> planGrasps(const RockPerceptionResult& perception, c
 
 Heightfield sandFromRange(const RangeImage& image, const std::vector<RockDetection>& detections,
                           const SandSettings& settings) {
-  if (!(settings.cell > 0.0) || !(settings.quantile >= 0.0 && settings.quantile <= 1.0) || settings.margin < 0)
-    throw std::invalid_argument("sandFromRange: cell must be positive, quantile in [0, 1], margin >= 0");
+  if (!(settings.cell > 0.0) || !(settings.quantile >= 0.0 && settings.quantile <= 1.0) || settings.margin < 0 ||
+      !(settings.start_quantile > 0.0 && settings.start_quantile <= 1.0))
+    throw std::invalid_argument("sandFromRange: cell must be positive, quantile in [0, 1], margin >= 0, start_quantile in (0, 1]");
   const double cell = settings.cell;
   const int W = image.width(), H = image.height();
   Image<std::uint8_t> rock(W, H, 0);
@@ -214,7 +235,14 @@ Heightfield sandFromRange(const RangeImage& image, const std::vector<RockDetecti
             const double dx = (a - i) * cell, dy = (b - j) * cell;
             if (filled[q] && dx * dx + dy * dy <= settings.radius * settings.radius) local.emplace_back(dx, dy, hf.z[q]);
           }
-        std::vector<char> used(local.size(), 1);
+        // Started from the window's lowest cells (a rock may fill most of it), then grown to every cell
+        // within `rejection` above the fit.
+        std::vector<double> heights;
+        for (const Eigen::Vector3d& q : local) heights.push_back(q.z());
+        const size_t low = heights.empty() ? 0 : static_cast<size_t>(settings.start_quantile * static_cast<double>(heights.size() - 1));
+        if (!heights.empty()) std::nth_element(heights.begin(), heights.begin() + static_cast<long>(low), heights.end());
+        std::vector<char> used(local.size(), 0);
+        for (size_t m = 0; m < local.size(); ++m) used[m] = !heights.empty() && local[m].z() <= heights[low];
         using Vector6d = Eigen::Matrix<double, 6, 1>;
         const auto basis = [](const Eigen::Vector3d& q) {
           Vector6d row;
@@ -222,7 +250,7 @@ Heightfield sandFromRange(const RangeImage& image, const std::vector<RockDetecti
           return row;
         };
         double at_cell = hf.z[static_cast<size_t>(j) * static_cast<size_t>(hf.nx) + static_cast<size_t>(i)];
-        for (int iteration = 0; iteration < 5; ++iteration) {
+        for (int iteration = 0; iteration < 6; ++iteration) {
           Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
           Vector6d rhs = Vector6d::Zero();
           size_t n = 0;

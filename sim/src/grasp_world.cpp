@@ -29,7 +29,13 @@ constexpr double kJawArmature = 0.002;  // kg m^2 added to each hinge (keeps the
 // Collision bits: a pair collides when (contype1 & conaffinity2) || (contype2 & conaffinity1).
 // Sand, jaws and supports only collide with rocks; rocks with everything.
 constexpr int kSandBit = 1, kJawBit = 2, kSupportBit = 4, kRockBit = 8;
-constexpr int kRockAffinity = kSandBit | kJawBit | kSupportBit | kRockBit;
+constexpr int kRockAffinity = kSandBit | kJawBit | kRockBit;  // rocks on the sand
+constexpr int kBuriedRockAffinity = kSupportBit | kJawBit | kRockBit;  // buried rocks: their supports instead
+constexpr int kWellSides = 8;
+constexpr double kWellTop = 0.0005;      // m below the sand at the rock's centre
+constexpr double kWellMinHeight = 0.003;  // m above the rock's lowest point at least
+constexpr double kWellGap = 0.001;       // m between the buried part and a wall
+constexpr double kWellNeighbourMargin = 0.003;  // m: a wall this close to another rock's vertex is left out
 
 
 std::string rockBody(size_t i) { return "rock_" + std::to_string(i); }
@@ -88,6 +94,9 @@ void sandElevation(mjModel* M, const Heightfield& hf) {
 }
 
 double totalGripperMass(const GraspExecutionSettings& s) { return s.gripper_mass + 2 * s.jaw_mass; }
+
+/// A buried rock's hull overlaps the sand: it stands on hidden supports instead (graspMjcf).
+bool onSupports(const Rock& rock) { return rock.burial > 0.0; }
 
 Eigen::Vector3d bodyCom(const mjData* d, int body) {
   return {d->xipos[3 * body], d->xipos[3 * body + 1], d->xipos[3 * body + 2]};
@@ -183,24 +192,62 @@ std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_grippe
     << "\" contype=\"" << kSandBit << "\" conaffinity=\"0\" friction=\"" << friction << " 0.005 0.0001\"/>\n"
     << "    <geom name=\"floor\" type=\"plane\" size=\"5 5 0.1\" pos=\"0 0 " << zmin - 0.5 << "\" contype=\"" << kSandBit
     << "\" conaffinity=\"0\"/>\n";
-  bool any_buried = false;
-  for (const Rock& r : scene.rocks) any_buried |= r.burial > 0.0;
-  if (any_buried) x << "    <body name=\"supports\">\n";
 
-  // The hidden supports of the buried rocks: static boxes in a body of their own (buried rocks do
-  // not collide with the world body, the sand).
+  // What holds a buried rock (it does not collide with the sand: its hull overlaps it), static boxes
+  // of the world body that only buried rocks touch (rock paper: the rocks rest in sand): a floor
+  // under its lowest point as wide as its footprint, and a well of kWellSides walls around its
+  // buried part, from the floor to kWellTop below the sand at its centre (a rock on a point rolls
+  // off a bare floor within half a second). A wall that would cut into another rock is left out.
+  std::vector<TriangleMesh> posed;
+  for (const Rock& r : scene.rocks) posed.push_back(transformed(r.mesh, r.T_world_rock));
   for (size_t i = 0; i < scene.rocks.size(); ++i) {
     const Rock& r = scene.rocks[i];
-    if (r.burial > 0.0) {
-      const Aabb b = bounds(transformed(r.mesh, r.T_world_rock));
-      const Eigen::Vector3d half(0.3 * b.extent().x(), 0.3 * b.extent().y(), 0.01);
-      const Eigen::Vector3d c(0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y()), b.min.z() - half.z());
-      x << "      <geom name=\"support_" << i << "\" type=\"box\" size=\"" << mjcf::vec(half) << "\" pos=\"" << mjcf::vec(c)
-        << "\" contype=\"" << kSupportBit << "\" conaffinity=\"0\" friction=\"" << friction
+    if (!onSupports(r)) continue;
+    const Aabb b = bounds(posed[i]);
+    const Eigen::Vector3d half(0.5 * b.extent().x(), 0.5 * b.extent().y(), 0.01);
+    const Eigen::Vector3d c(0.5 * (b.min.x() + b.max.x()), 0.5 * (b.min.y() + b.max.y()), b.min.z() - half.z());
+    x << "    <geom name=\"support_" << i << "\" type=\"box\" size=\"" << mjcf::vec(half) << "\" pos=\"" << mjcf::vec(c)
+      << "\" contype=\"" << kSupportBit << "\" conaffinity=\"0\" friction=\"" << friction << " 0.005 0.0001\" rgba=\"0 0 0 0\"/>\n";
+    // Walls at least kWellMinHeight high, even where that is above the sand (only this rock feels them).
+    const double top = std::max(hf.height(c.x(), c.y()) - kWellTop, b.min.z() + kWellMinHeight);
+    // The buried part's outline: the vertices below the walls' top and where the mesh's edges cross
+    // that height (the hull there can reach beyond every vertex below it).
+    std::vector<Eigen::Vector2d> buried;
+    for (const Eigen::Vector3f& v : posed[i].vertices)
+      if (v.z() <= top) buried.push_back(v.head<2>().cast<double>());
+    for (const Eigen::Vector3i& t : posed[i].triangles)
+      for (int e = 0; e < 3; ++e) {
+        const Eigen::Vector3d p0 = posed[i].vertices[static_cast<size_t>(t[e])].cast<double>();
+        const Eigen::Vector3d p1 = posed[i].vertices[static_cast<size_t>(t[(e + 1) % 3])].cast<double>();
+        if ((p0.z() - top) * (p1.z() - top) < 0.0) buried.push_back((p0 + (top - p0.z()) / (p1.z() - p0.z()) * (p1 - p0)).head<2>());
+      }
+    for (int k = 0; k < kWellSides; ++k) {
+      const double angle = 2.0 * kPi * k / kWellSides;
+      const Eigen::Vector2d u(std::cos(angle), std::sin(angle));
+      double reach = 0.0;  // the buried part's support function along u, from the centre
+      for (const Eigen::Vector2d& q : buried) reach = std::max(reach, u.dot(q - c.head<2>()));
+      const double thickness = 0.01, width = 2.0 * (reach + thickness) * std::tan(kPi / kWellSides) + 0.002;
+      const double hz = 0.5 * (top - b.min.z());
+      const Eigen::Vector3d wc(c.x() + (reach + kWellGap + 0.5 * thickness) * u.x(), c.y() + (reach + kWellGap + 0.5 * thickness) * u.y(),
+                               b.min.z() + hz);
+      const Mat3 R = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // box x along u
+      const Eigen::Vector3d wh(0.5 * thickness, 0.5 * width, hz);
+      bool cuts = false;  // another rock's vertex inside the wall
+      for (size_t j = 0; j < posed.size() && !cuts; ++j)
+        if (j != i)
+          for (const Eigen::Vector3f& v : posed[j].vertices) {
+            const Eigen::Vector3d q = R.transpose() * (v.cast<double>() - wc);
+            if ((q.cwiseAbs().array() <= wh.array() + kWellNeighbourMargin).all()) {
+              cuts = true;
+              break;
+            }
+          }
+      if (cuts) continue;
+      x << "    <geom name=\"well_" << i << '_' << k << "\" type=\"box\" size=\"" << mjcf::vec(wh) << "\" pos=\"" << mjcf::vec(wc)
+        << "\" quat=\"" << mjcf::quat(R) << "\" contype=\"" << kSupportBit << "\" conaffinity=\"0\" friction=\"" << friction
         << " 0.005 0.0001\" rgba=\"0 0 0 0\"/>\n";
     }
   }
-  if (any_buried) x << "    </body>\n";
   for (size_t i = 0; i < scene.rocks.size(); ++i) {
     const Rock& r = scene.rocks[i];
     const MassProperties mp = massProperties(r.mesh, r.mass);
@@ -211,7 +258,8 @@ std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_grippe
       << "      <inertial pos=\"" << mjcf::vec(mp.center) << "\" mass=\"" << r.mass << "\" fullinertia=\"" << I(0, 0) << ' '
       << I(1, 1) << ' ' << I(2, 2) << ' ' << I(0, 1) << ' ' << I(0, 2) << ' ' << I(1, 2) << "\"/>\n"
       << "      <geom name=\"" << rockBody(i) << "\" type=\"mesh\" mesh=\"" << rockBody(i) << "\" contype=\"" << kRockBit
-      << "\" conaffinity=\"" << kRockAffinity << "\" friction=\"" << friction << " 0.005 0.0001\"/>\n"
+      << "\" conaffinity=\"" << (onSupports(r) ? kBuriedRockAffinity : kRockAffinity) << "\" friction=\"" << friction
+      << " 0.005 0.0001\"/>\n"
       << "    </body>\n";
   }
 
@@ -243,10 +291,7 @@ std::string graspMjcf(const TerrainScene& scene, const Isometry3& T_world_grippe
         << " 0.005 0.0001\" priority=\"1\"/>\n";
     x << "      </body>\n";
   }
-  x << "    </body>\n  </worldbody>\n  <contact>\n";
-  for (size_t i = 0; i < scene.rocks.size(); ++i)
-    if (scene.rocks[i].burial > 0.0) x << "    <exclude body1=\"world\" body2=\"" << rockBody(i) << "\"/>\n";
-  x << "  </contact>\n  <actuator>\n"
+  x << "    </body>\n  </worldbody>\n  <actuator>\n"
     << "    <position name=\"" << kLiftJoint << "\" joint=\"" << kLiftJoint << "\" kp=\"" << kLiftGain
     << "\" forcelimited=\"true\" forcerange=\"" << -s.lift_force << ' ' << s.lift_force << "\"/>\n";
   for (int side = 0; side < 2; ++side)

@@ -177,8 +177,9 @@ TEST(ClamshellGrasp, NeighbourUnderTheJawsGivesAnotherYaw) {
   EXPECT_GT(std::abs(plan.yaw), 1e-6);
   EXPECT_NEAR(plan.nominal_yaw, 0.0, 1e-12);
   EXPECT_EQ(plan.blocking, std::vector<std::string>{"pebble"});
-  // +-15 and +-30 deg still bring the +y jaw down on it; turned by 90 deg the jaws open along x.
-  EXPECT_EQ(plan.yaws_tried, 6);
+  // Every offset from +-15 to +-75 deg still brings a jaw (or its clearance) down on it; turned by
+  // 90 deg, the last candidate, the jaws open along x.
+  EXPECT_EQ(plan.yaws_tried, 12);
   EXPECT_NEAR(plan.yaw, 90.0 * kDeg, 1e-12);
   // The chosen jaws clear the pebble, at the final height and on the way down (every 2 mm up to 6 cm).
   for (double dz = 0.0; dz <= 0.06 + 1e-9; dz += 0.002) EXPECT_EQ(pointsInJaws(plan, grid, dz), 0) << "dz " << dz;

@@ -2,11 +2,14 @@
 // the rock and holds it, a grasp beside it misses, the sand holds rocks where the scene puts them.
 
 #include <tactex/models/mesh.hpp>
+#include <tactex/models/terrain_io.hpp>
 #include <tactex/sim/grasp_world.hpp>
+#include <tactex_test/fixtures.hpp>
 #include <tactex_test/terrain.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -143,6 +146,29 @@ TEST(GraspWorld, RocksRestWhereTheScenePutsThemOnUndulatingSand) {
   EXPECT_LT(r.displacement[0], 0.005);
   EXPECT_LT(r.displacement[1], 0.005);
   EXPECT_LT(r.max_other_displacement, 0.005);
+}
+
+TEST(GraspWorld, TheDefaultTerrainsRocksStayOnTheirSupports) {
+  // Seeds 0 and 1 of the default terrain, the gripper far away: buried rocks stand in their hidden
+  // wells. On a bare floor rock3 of seed 0 rolled off and fell through the world (38 m in 2 s).
+  // Over seeds 0-49 (measured): 5 of 297 rocks settle by more than 5 mm, the most by 16.5 mm (seed 1).
+  for (const std::uint64_t seed : {0u, 1u}) {
+    const TerrainScene scene = loadTerrainScene(test::sourcePath("configs/scenes/rocks.yaml"), seed);
+    Isometry3 far = Isometry3::Identity();
+    far.translation() = Vec3(0.2, 0.2, 0.1);
+    GraspExecutionSettings s;
+    s.hold = 0.5;
+    const GraspExecutionResult r = executeClamshellGrasp(scene, far, s);
+    ASSERT_EQ(r.displacement.size(), scene.rocks.size());
+    double worst = 0.0;
+    for (size_t i = 0; i < scene.rocks.size(); ++i) {
+      EXPECT_LT(r.displacement[i], 0.02) << "seed " << seed << " " << scene.rocks[i].id << " burial " << scene.rocks[i].burial;
+      worst = std::max(worst, r.displacement[i]);
+    }
+    EXPECT_TRUE(r.lifted_rocks.empty());
+    std::printf("seed %llu: %zu rocks, largest settling %.1f mm\n", static_cast<unsigned long long>(seed), scene.rocks.size(),
+                1000 * worst);
+  }
 }
 
 TEST(GraspWorld, InvalidInputsThrow) {

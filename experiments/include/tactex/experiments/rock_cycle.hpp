@@ -28,12 +28,18 @@ struct SandSettings {
   int margin = 3;          // pixels the detections' regions are grown by before their points are left out
   double radius = 0.05;    // m, the lower envelope's window (0: none); an 8 cm rock fills a quarter of it
   double rejection = 0.003;  // m: cells this far above the window's surface are left out of it
+  double start_quantile = 0.3;  // the first fit takes the window's cells up to this quantile of height
 };
 
 struct RockCycleSettings {
   RockPerceptionSettings perception;  // .surfaces is set from `model`
   RockModel model = RockModel::kSuperquadric;
-  planning::ClamshellGraspSettings grasp;  // jaw_radius and open_angle come from the gripper
+  planning::ClamshellGraspSettings grasp = [] {  // jaw_radius and open_angle come from the gripper
+    planning::ClamshellGraspSettings g;
+    g.min_size = 0.015;  // m: perceived extents run ~20 % below the true ones (rocks.md, superquadric size
+                         // error median 0.20), so a 2 cm rock often looks 1.6-1.9 cm
+    return g;
+  }();
   int max_grasps = 20;              // grasps executed at most (a terrain holds at most 8 rocks)
   int attempts_per_place = 2;       // grasps at one place (targets within same_place of each other)
   double same_place = 0.015;        // m
@@ -93,7 +99,9 @@ planning::GraspTarget graspTarget(const perception::DeformableSurfaceResult& sur
 double horizontalExtent(const TriangleMesh& mesh);
 
 /// One cycle's candidates from its perception: models, targets, plans against the other detections'
-/// models (inflated by nothing: the planner keeps its clearance). Deterministic.
+/// models (flattened below the sand less obstacle_depth; the planner keeps its clearance). A detection
+/// whose centre lies inside the target's model, or the other way round, is taken for a part of the
+/// same rock and is no obstacle. Deterministic.
 std::vector<GraspCandidate> planGrasps(const RockPerceptionResult& perception, const Heightfield& sand,
                                        const RockCycleSettings& settings);
 
@@ -106,8 +114,8 @@ RockCycleResult runRockCycle(RangeSource& source, RockGripper& gripper, const Ro
 
 /// The sand's heights as measured in a range image: a low quantile of the z of the valid points in
 /// each cell of a grid over the image's footprint, leaving out the pixels in (or within `margin` of)
-/// any detection's region; then the lower envelope (a plane per cell over its window, refitted
-/// without the cells above it); empty cells (under rocks, in shadows) take the mean of their filled
+/// any detection's region; then the lower envelope (a quadratic surface per cell over its window,
+/// first fitted to the window's lowest cells, then refitted to every cell not above it); empty cells (under rocks, in shadows) take the mean of their filled
 /// neighbours, grown outwards. Throws std::invalid_argument for an image without a valid point.
 Heightfield sandFromRange(const RangeImage& image, const std::vector<RockDetection>& detections,
                           const SandSettings& settings = {});

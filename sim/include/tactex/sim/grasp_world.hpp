@@ -10,8 +10,11 @@
 //   below the sand catches whatever is pushed through it.
 // - Rocks: free bodies with their mass and the inertia of their mesh (MuJoCo collides with the mesh's
 //   convex hull) at their scene poses. A buried rock (burial > 0) does not collide with the sand (its
-//   hull overlaps it); it stands on a hidden static support box whose top is at the rock's lowest
-//   point (where buryRock put it) and which only rocks touch. An unburied rock rests on the sand.
+//   hull overlaps it); it stands on hidden static boxes only buried rocks touch: a floor at its
+//   lowest point (where buryRock put it) as wide as its footprint, and a well of eight walls around
+//   its buried part up to 0.5 mm below the sand, and at least 3 mm high (the sand that holds it; on
+//   the floor alone a rock on a point rolls off within half a second). Walls that would cut into a
+//   neighbour are left out. An unburied rock rests on the sand.
 // - Gripper: a lifting body (no mocap) on a slide joint along world z, driven by a position actuator
 //   whose force is limited to lift_force (the weight is fed forward), and at its centre two hinge
 //   joints about the hinge axis (gripper x), one per jaw. Each jaw is a hemispherical shell of outer
