@@ -153,16 +153,20 @@ Image<Rgb8> graspTile(const experiments::RockCycleStep& step, int candidate, con
              static_cast<std::uint8_t>(0.6 * p.b + 0.4 * 60)};
       }
     }
-  // The open jaws: each rim (the half ball's flat face's circle) and the hinge axis.
+  // The open jaws' rims: the circle of radius r in the gripper's x-z plane (the closed jaws' common
+  // rim) turned about the hinge (x) by +- half the opening (clamshell_grasp.hpp), and the hinge axis.
   if (c.has_model) {
-    const std::vector<TriangleMesh> jaws = planning::clamshellJawMeshes(c.plan, grasp);
-    for (const TriangleMesh& jaw : jaws)
-      for (const Eigen::Vector3i& t : jaw.triangles)
-        for (int e = 0; e < 3; ++e) {
-          const Vec3 a = jaw.vertices[static_cast<size_t>(t[e])].cast<double>(), b = jaw.vertices[static_cast<size_t>(t[(e + 1) % 3])].cast<double>();
-          if (t[e] < t[(e + 1) % 3]) drawLine(tile, local(a), local(b), {250, 160, 40}, 1);
-        }
-    const Vec3 o = c.plan.T_world_gripper.translation(), x = c.plan.T_world_gripper.linear().col(0);
+    const Isometry3& T = c.plan.T_world_gripper;
+    for (const double sign : {1.0, -1.0}) {
+      const Eigen::Matrix3d open = Eigen::AngleAxisd(sign * 0.5 * grasp.open_angle, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      constexpr int kSegments = 48;
+      const auto rim = [&](int k) {
+        const double t = 2.0 * 3.14159265358979323846 * k / kSegments;
+        return local(T * (open * Vec3(grasp.jaw_radius * std::cos(t), 0.0, grasp.jaw_radius * std::sin(t))));
+      };
+      for (int k = 0; k < kSegments; ++k) drawLine(tile, rim(k), rim(k + 1), {250, 160, 40}, 1);
+    }
+    const Vec3 o = T.translation(), x = T.linear().col(0);
     drawLine(tile, local(o - grasp.jaw_radius * x), local(o + grasp.jaw_radius * x), {255, 255, 255}, 1);
   }
   drawText(tile, label, 3, 11, label_color);

@@ -135,6 +135,7 @@ std::string ClamshellGraspSettings::validate() const {
   if (!(std::isfinite(jaw_radius) && jaw_radius > 0.0)) return "jaw_radius must be positive";
   if (!(open_angle > 0.0 && open_angle < kPi)) return "open_angle must be in (0, pi)";
   if (!(std::isfinite(clearance) && clearance >= 0.0)) return "clearance must be >= 0";
+  if (!(std::isfinite(sink) && sink >= 0.0 && sink < jaw_radius)) return "sink must be in [0, jaw_radius)";
   if (!(max_tilt >= 0.0 && max_tilt <= kPi / 2.0)) return "max_tilt must be in [0, pi/2]";
   for (const double y : yaw_candidates)
     if (!std::isfinite(y)) return "yaw_candidates must be finite";
@@ -180,7 +181,7 @@ ClamshellGraspPlan planClamshellGrasp(const GraspTarget& target, const Heightfie
   const std::vector<JawShape> jaws = {jawShape(settings, +1, 0.0), jawShape(settings, -1, 0.0)};
   const auto place = [&](double yaw) {
     plan.yaw = yaw;
-    plan.lowered_to_z = lowerOnto(sand, com, yaw, jaws, &plan.sand_contact);
+    plan.lowered_to_z = lowerOnto(sand, com, yaw, jaws, &plan.sand_contact) - settings.sink;
     plan.T_world_gripper = gripperPose(com, yaw, plan.lowered_to_z);
   };
   place(plan.nominal_yaw);
@@ -233,7 +234,7 @@ ClamshellGraspPlan planClamshellGrasp(const GraspTarget& target, const Heightfie
     tried.push_back(yaw);
     ++plan.yaws_tried;
     Eigen::Vector3d contact;
-    const double z_final = lowerOnto(sand, com, yaw, jaws, &contact);
+    const double z_final = lowerOnto(sand, com, yaw, jaws, &contact);  // the sweep's bottom: first contact
     std::vector<std::string> hits;
     for (const Candidate& cand : candidates) {
       bool hit = false;
@@ -262,9 +263,9 @@ ClamshellGraspPlan planClamshellGrasp(const GraspTarget& target, const Heightfie
     if (hits.empty()) {
       plan.status = GraspPlanStatus::kOk;
       plan.yaw = yaw;
-      plan.lowered_to_z = z_final;
+      plan.lowered_to_z = z_final - settings.sink;
       plan.sand_contact = contact;
-      plan.T_world_gripper = gripperPose(com, yaw, z_final);
+      plan.T_world_gripper = gripperPose(com, yaw, plan.lowered_to_z);
       plan.reason.clear();
       return plan;
     }

@@ -120,6 +120,29 @@ TEST(ClamshellGrasp, FlatSandAxisAlongXHingeAlongXRimsOnTheSand) {
   EXPECT_LT(centroid(jaws[1]).y(), -0.01 - 0.01);
 }
 
+TEST(ClamshellGrasp, SinkLowersTheJawsIntoTheSandPastTheCheckedContact) {
+  // A pebble beside the jaws' path that only the sunk jaws would reach (below the sand: a buried
+  // part no range image shows): the check ends at the first contact, so the plan stands, 1 cm lower.
+  const Heightfield sand = flatSand(0.0);
+  const GraspTarget target = targetAt({0, 0, 0.012}, {1, 0, 0});
+  ClamshellGraspSettings s;
+  const ClamshellGraspPlan contact = planClamshellGrasp(target, sand, {}, s);
+  s.sink = 0.01;
+  const ClamshellGraspPlan sunk = planClamshellGrasp(target, sand, {}, s);
+  ASSERT_EQ(sunk.status, GraspPlanStatus::kOk);
+  EXPECT_NEAR(sunk.lowered_to_z, contact.lowered_to_z - 0.01, 1e-12);
+  EXPECT_NEAR(sunk.T_world_gripper.translation().z(), sunk.lowered_to_z, 1e-12);
+  EXPECT_EQ(sunk.sand_contact, contact.sand_contact);
+  const Eigen::Vector3d lo(-0.01, 0.030, -0.02), hi(0.01, 0.036, -0.0085);  // under the +y rim, in the sand
+  s.sink = 0.015;
+  const ClamshellGraspPlan beside = planClamshellGrasp(target, sand, {pebble("buried", lo, hi)}, s);
+  EXPECT_EQ(beside.status, GraspPlanStatus::kOk) << beside.reason;
+  EXPECT_EQ(beside.yaws_tried, 1);
+  EXPECT_GT(pointsInJaws(beside, gridIn(lo, hi)), 0);  // the sunk jaws do reach it
+  s.sink = s.jaw_radius;
+  EXPECT_NE(s.validate(), "");
+}
+
 TEST(ClamshellGrasp, YawIsTheMainAxisHorizontalProjection) {
   const Heightfield sand = flatSand(0.0);
   const auto yawFor = [&](const Eigen::Vector3d& axis) {

@@ -24,6 +24,15 @@ TerrainScene oneRock() {
   return test::flatTerrain({p});
 }
 
+/// That rock and a second one 8 cm along x: just beyond the jaws' reach (4.5 cm + 2 cm).
+TerrainScene rockAndNeighbour() {
+  test::RockPlacement p;
+  p.a = Eigen::Vector3d(0.02, 0.015, 0.0125);
+  test::RockPlacement n = p;
+  n.x = 0.08;
+  return test::flatTerrain({p, n});
+}
+
 Vec3 rockCenter(const Rock& rock) { return rock.T_world_rock * massProperties(rock.mesh, rock.mass).center; }
 
 /// The open gripper centred over (x, y), hinge along world x, lowered until the rims touch the sand.
@@ -58,11 +67,7 @@ TEST(GraspWorld, CentredGraspLiftsAndHoldsTheRock) {
 TEST(GraspWorld, WithoutATargetTheLiftedRockIsFound) {
   // As a gripper runs it: not told which rock is meant. The second rock stays; the first is the one
   // that rose, and the final poses say where each ended.
-  test::RockPlacement p;
-  p.a = Eigen::Vector3d(0.02, 0.015, 0.0125);
-  test::RockPlacement n = p;
-  n.x = 0.08;
-  const TerrainScene scene = test::flatTerrain({p, n});
+  const TerrainScene scene = rockAndNeighbour();
   const Vec3 c = rockCenter(scene.rocks[0]);
   const GraspExecutionResult r = executeClamshellGrasp(scene, gripperAt(scene, c.x(), c.y()));
   EXPECT_EQ(r.status, GraspExecutionResult::kLifted) << r.detail;
@@ -92,12 +97,8 @@ TEST(GraspWorld, GraspBesideTheRockMisses) {
 }
 
 TEST(GraspWorld, GraspLeavesTheNeighbourInPlace) {
-  // A second rock 8 cm along the hinge axis: just beyond the jaws' reach (4.5 cm + 2 cm).
-  test::RockPlacement p;
-  p.a = Eigen::Vector3d(0.02, 0.015, 0.0125);
-  test::RockPlacement n = p;
-  n.x = 0.08;
-  const TerrainScene scene = test::flatTerrain({p, n});
+  // The second rock lies along the hinge axis, beyond the jaws' reach.
+  const TerrainScene scene = rockAndNeighbour();
   const Vec3 c = rockCenter(scene.rocks[0]);
   const GraspExecutionResult r = executeClamshellGrasp(scene, 0, gripperAt(scene, c.x(), c.y()));
   EXPECT_EQ(r.status, GraspExecutionResult::kLifted) << r.detail;

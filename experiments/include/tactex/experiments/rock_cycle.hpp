@@ -38,6 +38,7 @@ struct RockCycleSettings {
     planning::ClamshellGraspSettings g;
     g.min_size = 0.015;  // m: perceived extents run ~20 % below the true ones (rocks.md, superquadric size
                          // error median 0.20), so a 2 cm rock often looks 1.6-1.9 cm
+    g.sink = 0.01;       // m into the sand past the first contact (rocks.md: the cycle's grasps)
     return g;
   }();
   int max_grasps = 20;              // grasps executed at most (a terrain holds at most 8 rocks)

@@ -47,6 +47,11 @@ struct ClamshellGraspSettings {
   double clearance = 0.005;           // m: free margin the jaws need around neighbours (the jaws are
                                       // checked inflated by it, and the lowering sampled every
                                       // max(clearance, 1 mm): the sweep itself keeps >= clearance / 2)
+  double sink = 0.0;                  // m the jaws go on into the sand past their first contact (they
+                                      // pass through sand; the bowl then reaches further under a buried
+                                      // rock). 0: the paper's "lowered until the jaws are in contact with
+                                      // the terrain". The neighbour check ends at the first contact: below
+                                      // it lie only sand and buried parts, which no range image shows
   double max_tilt = 75.0 * kClamshellDeg;  // rad: a main axis steeper than this above the horizontal
                                       // has no usable horizontal direction; the nominal yaw is then 0
   std::vector<double> yaw_candidates = {15.0 * kClamshellDeg, -15.0 * kClamshellDeg, 30.0 * kClamshellDeg,
@@ -77,8 +82,9 @@ struct ClamshellGraspPlan {
   double yaw = 0.0;                   // rad, of the hinge axis about world z, in (-pi/2, pi/2]
   double nominal_yaw = 0.0;           // rad: the main axis' horizontal direction (0 when too steep)
   bool axis_too_steep = false;        // the main axis was steeper than max_tilt
-  double lowered_to_z = 0.0;          // m: the gripper centre's final height, where the jaws first
-                                      // touch the sand (their lowest point over it: the rim on flat sand)
+  double lowered_to_z = 0.0;          // m: the gripper centre's final height: where the jaws first
+                                      // touch the sand (their lowest point over it: the rim on flat
+                                      // sand), less `sink`
   Eigen::Vector3d sand_contact = Eigen::Vector3d::Zero();  // m, world: the jaw point that touches
   int yaws_tried = 0;
   std::string reason;                 // why not kOk (empty when kOk)
