@@ -42,7 +42,8 @@ double fraction(int num, int den) { return den > 0 ? static_cast<double>(num) / 
 
 json graspJson(const RocksSummary& s, const std::string& stop) {
   return {{"graspable", s.grasp_graspable}, {"attempted", s.grasp_attempted}, {"succeeded", s.grasp_succeeded},
-          {"success_rate", fraction(s.grasp_succeeded, s.grasp_graspable)}, {"grasps", s.grasps},
+          {"success_rate", s.grasp_graspable > 0 ? json(fraction(s.grasp_succeeded, s.grasp_graspable)) : json(nullptr)},
+          {"grasps", s.grasps},
           {"holding", s.holding}, {"lifted_rocks", s.lifted_rocks}, {"stop", stop}};
 }
 

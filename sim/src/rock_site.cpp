@@ -51,6 +51,12 @@ GraspReport SimulatedRockSite::grasp(const Isometry3& T_world_gripper) {
   const TerrainScene now = currentScene(&kept);
   GraspTruth truth;
   truth.execution = executeClamshellGrasp(now, T_world_gripper, settings_);
+  // A diverged simulation is the integrator's failure, not the gripper's: once more at half the step.
+  for (GraspExecutionSettings finer = settings_; truth.execution.status == GraspExecutionResult::kFailed && finer.timestep > 0.0006;) {
+    finer.timestep *= 0.5;
+    truth.execution = executeClamshellGrasp(now, T_world_gripper, finer);
+    truth.retried_timestep = finer.timestep;
+  }
   GraspExecutionResult& e = truth.execution;
   // Back to the initial scene's indices; the rocks stay where the physics left them.
   if (e.rock >= 0) e.rock = kept[static_cast<size_t>(e.rock)];

@@ -1,6 +1,6 @@
 // Deformable surfaces (rock paper Sec. 4, Eq. 7-16): the icosphere tessellation; a surface started
 // small at the centre grows onto a fully seen sphere, closes below a half-seen one, recovers an
-// ellipsoid's main axis; the feature spring fades out by t0 and speeds up the growth; on a rendered
+// ellipsoid's main axis; a sphere and a box from sparse features and points; the feature spring fades out by t0 and speeds up the growth; on a rendered
 // rock (flat sand, the sensor's capture) it fits the rock's exposed part.
 
 #include <tactex/perception/deformable_surface.hpp>
@@ -114,6 +114,82 @@ TEST(DeformableSurface, GrowsOntoAFullySeenSphere) {
   EXPECT_NEAR(meanSphereError(r.snapshots.front(), kCenter, R), R - 0.01, 1e-6);  // the initial sphere
   std::printf("[ sphere   ] mean error %.2f mm, %d iterations, %.1f ms, volume %.1f cm^3 (true %.1f)\n", err * 1e3,
               r.iterations, r.seconds * 1e3, r.volume * 1e6, 4.0 / 3.0 * M_PI * R * R * R * 1e6);
+}
+
+/// Distance from p to the surface of the axis-aligned box of half extents h about c.
+double boxSurfaceDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& h) {
+  const Eigen::Vector3d q = (p - c).cwiseAbs() - h;
+  const double outside = q.cwiseMax(0.0).norm();
+  return outside > 0.0 ? outside : -q.maxCoeff();
+}
+
+TEST(DeformableSurface, ConvergesOntoASphereAndABoxFromSparseFeatures) {
+  // Sparse data, as a range image gives of a small rock: features (three great circles of the
+  // sphere; the box's twelve edges) and measured points about 1 cm apart only.
+  const double R = 0.025;
+  std::vector<perception::FeaturePolyline> circles;
+  for (int axis = 0; axis < 3; ++axis) {
+    perception::FeaturePolyline f;
+    for (int k = 0; k <= 24; ++k) {
+      const double t = 2.0 * M_PI * k / 24;
+      Eigen::Vector3d u = Eigen::Vector3d::Zero();
+      u[(axis + 1) % 3] = std::cos(t);
+      u[(axis + 2) % 3] = std::sin(t);
+      f.points.push_back(kCenter + R * u);
+    }
+    circles.push_back(f);
+  }
+  std::vector<Eigen::Vector3d> sparse;
+  for (const Eigen::Vector3d& u : fibonacciSphere(80)) sparse.push_back(kCenter + R * u);
+  const DeformableSurfaceResult sphere = perception::fitDeformableSurface(sparse, circles, kCenter);
+  EXPECT_NE(sphere.status, DeformableSurfaceStatus::kNoData);
+  EXPECT_TRUE(isClosedManifold(sphere.mesh));
+  const double sphere_err = meanSphereError(sphere.mesh, kCenter, R);
+  EXPECT_LT(sphere_err, 0.001);  // measured 0.35 mm
+  EXPECT_LT((sphere.center_of_mass - kCenter).norm(), 0.001);
+  EXPECT_NEAR(sphere.volume, 4.0 / 3.0 * M_PI * R * R * R, 0.15 * 4.0 / 3.0 * M_PI * R * R * R);
+
+  const Eigen::Vector3d h(0.02, 0.015, 0.012);  // a 4 x 3 x 2.4 cm box
+  std::vector<perception::FeaturePolyline> edges;
+  for (int a = 0; a < 3; ++a)
+    for (const double s1 : {-1.0, 1.0})
+      for (const double s2 : {-1.0, 1.0}) {
+        perception::FeaturePolyline f;
+        for (const double s0 : {-1.0, 1.0}) {
+          Eigen::Vector3d corner;
+          corner[a] = s0 * h[a];
+          corner[(a + 1) % 3] = s1 * h[(a + 1) % 3];
+          corner[(a + 2) % 3] = s2 * h[(a + 2) % 3];
+          f.points.push_back(kCenter + corner);
+        }
+        edges.push_back(f);
+      }
+  std::vector<Eigen::Vector3d> face_points;  // on a 1 cm grid over each face
+  for (int a = 0; a < 3; ++a)
+    for (const double side : {-1.0, 1.0})
+      for (double u = -h[(a + 1) % 3]; u <= h[(a + 1) % 3] + 1e-9; u += 0.01)
+        for (double v = -h[(a + 2) % 3]; v <= h[(a + 2) % 3] + 1e-9; v += 0.01) {
+          Eigen::Vector3d p;
+          p[a] = side * h[a];
+          p[(a + 1) % 3] = u;
+          p[(a + 2) % 3] = v;
+          face_points.push_back(kCenter + p);
+        }
+  const DeformableSurfaceResult box = perception::fitDeformableSurface(face_points, edges, kCenter);
+  EXPECT_NE(box.status, DeformableSurfaceStatus::kNoData);
+  EXPECT_TRUE(isClosedManifold(box.mesh));
+  double box_err = 0.0;
+  for (const Eigen::Vector3f& v : box.mesh.vertices) box_err += std::abs(boxSurfaceDistance(v.cast<double>(), kCenter, h));
+  box_err /= static_cast<double>(box.mesh.vertices.size());
+  EXPECT_LT(box_err, 0.001);  // measured 0.10 mm
+  EXPECT_LT((box.center_of_mass - kCenter).norm(), 0.001);
+  EXPECT_NEAR(std::abs(box.main_axis.x()), 1.0, 0.05);  // the longest side
+  const double box_volume = 8.0 * h.prod();
+  EXPECT_NEAR(box.volume, box_volume, 0.2 * box_volume);
+  std::printf("[ sparse   ] sphere from %zu points + 3 circles: %.2f mm, %d iterations; box from %zu points + 12 edges: "
+              "%.2f mm, volume %.1f of %.1f cm^3, %d iterations\n",
+              sparse.size(), 1e3 * sphere_err, sphere.iterations, face_points.size(), 1e3 * box_err, 1e6 * box.volume,
+              1e6 * box_volume, box.iterations);
 }
 
 TEST(DeformableSurface, ClosesBelowAHalfSeenSphere) {

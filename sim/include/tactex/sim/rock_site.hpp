@@ -3,7 +3,8 @@
 // two interfaces (models/rock_interfaces.hpp). capture() is the paper's range sensor over the rocks
 // still on the terrain; grasp() runs the clam-shell grasp in MuJoCo (grasp_world.hpp) without being
 // told which rock is meant: whatever the jaws lift and hold goes into the sample bin, every other rock
-// stays where the physics left it (a nudged neighbour is nudged for the next capture).
+// stays where the physics left it (a nudged neighbour is nudged for the next capture). A simulation
+// that diverges is rerun at half the time step (down to 0.5 ms) before the grasp counts as failed.
 //
 // Ground truth (the rocks' poses, what each grasp lifted, the last capture's rock ids) is kept for
 // scoring only, through truth accessors the cycle does not see.
@@ -22,6 +23,7 @@ namespace tactex::sim {
 struct GraspTruth {
   GraspExecutionResult execution;  // rock indices mapped to the initial scene
   std::vector<int> picked;         // rocks put into the bin by this grasp
+  double retried_timestep = 0.0;   // s: the step MuJoCo was rerun at after diverging (0: not rerun)
 };
 
 class SimulatedRockSite final : public RangeSource, public RockGripper {
