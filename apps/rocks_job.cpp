@@ -40,11 +40,13 @@ json optionalMetric(double v) { return v >= 0.0 && std::isfinite(v) ? json(v) : 
 
 double fraction(int num, int den) { return den > 0 ? static_cast<double>(num) / den : 0.0; }
 
-json graspJson(const RocksSummary& s, const std::string& stop) {
-  return {{"graspable", s.grasp_graspable}, {"attempted", s.grasp_attempted}, {"succeeded", s.grasp_succeeded},
-          {"success_rate", s.grasp_graspable > 0 ? json(fraction(s.grasp_succeeded, s.grasp_graspable)) : json(nullptr)},
-          {"grasps", s.grasps},
-          {"holding", s.holding}, {"lifted_rocks", s.lifted_rocks}, {"stop", stop}};
+/// The grasp scores; a single terrain's also say why its cycle stopped.
+json graspJson(const RocksSummary& s, const char* stop = nullptr) {
+  json j = {{"graspable", s.grasp_graspable}, {"attempted", s.grasp_attempted}, {"succeeded", s.grasp_succeeded},
+            {"success_rate", s.grasp_graspable > 0 ? json(fraction(s.grasp_succeeded, s.grasp_graspable)) : json(nullptr)},
+            {"grasps", s.grasps}, {"holding", s.holding}, {"lifted_rocks", s.lifted_rocks}};
+  if (stop) j["stop"] = stop;
+  return j;
 }
 
 json timeJson(const RocksSummary& s) {
@@ -109,8 +111,7 @@ RocksSummary runTerrains(const RocksOptions& options) {
               {"perception_s", pooled.perception_s},
               {"time_split_s", timeJson(pooled)},
               {"wall_time_s", pooled.wall_time_s}};
-    if (options.stage == "cycle") j["grasp"] = graspJson(pooled, "");
-    if (options.stage == "cycle") j["grasp"].erase("stop");
+    if (options.stage == "cycle") j["grasp"] = graspJson(pooled);
     writeFileAtomically((fs::path(staging) / "summary.json").string(), [&](std::ostream& out) { out << j.dump(2) << "\n"; }, false);
   });
   return pooled;
