@@ -16,8 +16,6 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <set>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -115,20 +113,6 @@ RocksSummary runTerrains(const RocksOptions& options) {
     writeFileAtomically((fs::path(staging) / "summary.json").string(), [&](std::ostream& out) { out << j.dump(2) << "\n"; }, false);
   });
   return pooled;
-}
-
-/// The rock (index into scene.rocks) whose pixels a detection's region overlaps most, or -1.
-int rockUnder(const experiments::RockDetection& d, const Image<std::uint16_t>& rock_ids, const TerrainScene& scene) {
-  std::map<std::uint16_t, int> overlap;
-  for (size_t p = 0; p < d.region.data.size() && p < rock_ids.data.size(); ++p)
-    if (d.region.data[p] && rock_ids.data[p]) ++overlap[rock_ids.data[p]];
-  std::uint16_t best = 0;
-  int most = 0;
-  for (const auto& [id, n] : overlap)
-    if (n > most) best = id, most = n;
-  for (size_t i = 0; i < scene.rocks.size(); ++i)
-    if (best && scene.rocks[i].mask_value == best) return static_cast<int>(i);
-  return -1;
 }
 
 json detectionsJson(const experiments::RockPerceptionResult& result, const experiments::RockPerceptionScores& scores,
@@ -236,7 +220,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
       const experiments::RockCycleStep& step = run.steps[s];
       json skipped = json::array();
       for (const experiments::GraspCandidate& c : step.candidates) {
-        const int rock = rockUnder(step.perception.detections[static_cast<size_t>(c.detection)], ids[s], scene);
+        const int rock = experiments::overlapWithRocks(step.perception.detections[static_cast<size_t>(c.detection)].region, ids[s], scene).rock;
         if (!c.skipped.empty())
           skipped.push_back({{"detection", c.detection}, {"reason", c.skipped},
                              {"rock", rock >= 0 ? json(scene.rocks[static_cast<size_t>(rock)].id) : json(nullptr)}});
@@ -245,7 +229,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
                  {"planning_s", step.seconds_planning}};
       if (step.chosen >= 0) {
         const experiments::GraspCandidate& c = step.candidates[static_cast<size_t>(step.chosen)];
-        const int rock = rockUnder(step.perception.detections[static_cast<size_t>(c.detection)], ids[s], scene);
+        const int rock = experiments::overlapWithRocks(step.perception.detections[static_cast<size_t>(c.detection)].region, ids[s], scene).rock;
         if (rock >= 0) attempted[static_cast<size_t>(rock)] = true;
         const sim::GraspTruth& truth = site.grasps().at(g++);
         json lifted = json::array();

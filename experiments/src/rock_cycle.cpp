@@ -72,20 +72,6 @@ std::string RockCycleSettings::validate() const {
   return "";
 }
 
-double horizontalExtent(const TriangleMesh& mesh) {
-  double best = 0.0;
-  for (int k = 0; k < 36; ++k) {
-    const Eigen::Vector2f u(static_cast<float>(std::cos(k * kPi / 36.0)), static_cast<float>(std::sin(k * kPi / 36.0)));
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-    for (const Eigen::Vector3f& v : mesh.vertices) {
-      const float s = u.dot(v.head<2>());
-      lo = std::min(lo, s), hi = std::max(hi, s);
-    }
-    if (hi >= lo) best = std::max(best, static_cast<double>(hi - lo));
-  }
-  return best;
-}
-
 // Rock paper Sec. 6: "the center of the gripper is first aligned with the center of mass of the
 // surface, then the gripper is rotated so that the jaws are parallel to the main axis".
 planning::GraspTarget graspTarget(const solvers::Superquadric& q, const TriangleMesh& world_mesh) {
@@ -94,7 +80,7 @@ planning::GraspTarget graspTarget(const solvers::Superquadric& q, const Triangle
   int longest = 0;
   q.a.maxCoeff(&longest);
   t.main_axis = q.T_world_sq.linear().col(longest);
-  t.size = horizontalExtent(world_mesh);
+  t.size = horizontalWidth(world_mesh);
   return t;
 }
 
@@ -102,7 +88,7 @@ planning::GraspTarget graspTarget(const perception::DeformableSurfaceResult& sur
   planning::GraspTarget t;
   t.center_of_mass = surface.center_of_mass;
   t.main_axis = surface.main_axis;
-  t.size = horizontalExtent(surface.mesh);
+  t.size = horizontalWidth(surface.mesh);
   return t;
 }
 

@@ -116,6 +116,25 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
   return r;
 }
 
+RegionOverlap overlapWithRocks(const Image<std::uint8_t>& region, const Image<std::uint16_t>& rock_ids, const TerrainScene& scene) {
+  std::vector<int> index_of(65536, -1);
+  for (size_t i = 0; i < scene.rocks.size(); ++i) index_of[scene.rocks[i].mask_value] = static_cast<int>(i);
+  std::vector<int> overlap(scene.rocks.size(), 0);
+  RegionOverlap o;
+  for (size_t p = 0; p < region.data.size() && p < rock_ids.data.size(); ++p) {
+    if (!region.data[p]) continue;
+    ++o.area;
+    const int i = index_of[rock_ids.data[p]];
+    if (rock_ids.data[p] && i >= 0) ++overlap[static_cast<size_t>(i)];
+  }
+  const auto best = std::max_element(overlap.begin(), overlap.end());
+  if (best != overlap.end() && *best > 0) {
+    o.rock = static_cast<int>(best - overlap.begin());
+    o.overlap = *best;
+  }
+  return o;
+}
+
 RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, const TerrainScene& scene,
                                          const Image<std::uint16_t>& rock_ids, const GraspableRule& rule) {
   RockPerceptionScores s;
@@ -138,19 +157,11 @@ RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, con
   std::vector<double> ious, size_errors, center_errors, surface_distances;
   for (size_t k = 0; k < result.detections.size(); ++k) {
     const RockDetection& d = result.detections[k];
-    std::vector<int> overlap(n_rocks, 0);
-    int area = 0;
-    for (size_t p = 0; p < d.region.data.size(); ++p) {
-      if (!d.region.data[p]) continue;
-      ++area;
-      const int i = index_of[rock_ids.data[p]];
-      if (rock_ids.data[p] && i >= 0) ++overlap[static_cast<size_t>(i)];
-    }
+    const RegionOverlap o = overlapWithRocks(d.region, rock_ids, scene);
     DetectionScore ds;
-    const auto best = std::max_element(overlap.begin(), overlap.end());
-    if (best != overlap.end() && *best > 0) {
-      ds.rock = static_cast<int>(best - overlap.begin());
-      ds.iou = static_cast<double>(*best) / static_cast<double>(area + visible[static_cast<size_t>(ds.rock)] - *best);
+    if (o.rock >= 0) {
+      ds.rock = o.rock;
+      ds.iou = static_cast<double>(o.overlap) / static_cast<double>(o.area + visible[static_cast<size_t>(ds.rock)] - o.overlap);
       ds.matched = ds.iou >= 0.5;
       ious.push_back(ds.iou);
     }

@@ -2,7 +2,9 @@
 
 #include <stdexcept>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <utility>
@@ -116,6 +118,22 @@ bool isClosedManifold(const TriangleMesh& mesh) {
     if (twin == directed.end() || twin->second != 1) return false;
   }
   return !mesh.triangles.empty();
+}
+
+double horizontalWidth(const TriangleMesh& mesh, const Eigen::Matrix3d& R) {
+  if (mesh.vertices.empty()) return 0.0;
+  double best = 0.0;
+  for (int k = 0; k < 36; ++k) {
+    const double angle = k * 3.14159265358979323846 / 36.0;
+    const Eigen::Vector2d u(std::cos(angle), std::sin(angle));
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Eigen::Vector3f& v : mesh.vertices) {
+      const double s = (R * v.cast<double>()).head<2>().dot(u);
+      lo = std::min(lo, s), hi = std::max(hi, s);
+    }
+    best = std::max(best, hi - lo);
+  }
+  return best;
 }
 
 TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& T) {

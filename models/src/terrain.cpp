@@ -162,14 +162,7 @@ void buryRock(Rock& rock, const Heightfield& sand, double x, double y, double ya
   rock.T_world_rock.translation() = Vec3(x, y, sand.height(x, y) - burial * (z_max - z_min) - z_min);
 }
 
-double rockSize(const Rock& rock) {
-  double best = 0.0;
-  for (int k = 0; k < 36; ++k) {  // the largest width over directions
-    const Eigen::Vector2d u(std::cos(k * kPi / 36.0), std::sin(k * kPi / 36.0));
-    best = std::max(best, support(rock, u) + support(rock, -u));
-  }
-  return best;
-}
+double rockSize(const Rock& rock) { return horizontalWidth(rock.mesh, rock.T_world_rock.linear()); }
 
 double rockHeight(const Rock& rock) {
   double z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;

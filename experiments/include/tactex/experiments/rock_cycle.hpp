@@ -96,8 +96,6 @@ struct RockCycleRecorder {
 /// deformable surface (its volume centroid and principal axis, the mesh's horizontal extent).
 planning::GraspTarget graspTarget(const solvers::Superquadric& q, const TriangleMesh& world_mesh);
 planning::GraspTarget graspTarget(const perception::DeformableSurfaceResult& surface);
-/// The largest horizontal width of a world-frame mesh over 36 directions (m), as rockSize's.
-double horizontalExtent(const TriangleMesh& mesh);
 
 /// One cycle's candidates from its perception: models, targets, plans against the other detections'
 /// models (flattened below the sand less obstacle_depth; the planner keeps its clearance). A detection

@@ -96,6 +96,15 @@ struct RockPerceptionScores {
   double surface_distance_median = -1.0;  // m, over matched detections with a surface (-1: none)
 };
 
+/// The rock (index into scene.rocks) whose pixels (rock_ids == its mask_value) a region overlaps
+/// most, the first such on a tie; -1 when it overlaps none.
+struct RegionOverlap {
+  int rock = -1;
+  int overlap = 0;  // pixels of the region on that rock
+  int area = 0;     // pixels of the region
+};
+RegionOverlap overlapWithRocks(const Image<std::uint8_t>& region, const Image<std::uint16_t>& rock_ids, const TerrainScene& scene);
+
 RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, const TerrainScene& scene,
                                          const Image<std::uint16_t>& rock_ids, const GraspableRule& rule = {});
 

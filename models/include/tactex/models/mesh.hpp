@@ -48,6 +48,9 @@ MassProperties massProperties(const TriangleMesh& mesh, double mass);
 bool isClosedManifold(const TriangleMesh& mesh);
 
 TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& T);
+/// The largest horizontal width (m) of the mesh turned by R, over 36 directions 5 degrees apart
+/// (the extent between its two supporting vertical planes).
+double horizontalWidth(const TriangleMesh& mesh, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
 void append(TriangleMesh& into, const TriangleMesh& mesh);
 
 /// Points on the surface of `mesh` placed by `T`, about `spacing` m apart: each triangle gets
