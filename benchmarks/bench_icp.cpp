@@ -1,7 +1,11 @@
 // Point-to-plane ICP on the Stanford bunny pair bun045 -> bun000 ($TACTEX_DATA_DIR/real/bunny): ours
 // against PCL's and (when built with it) Open3D's, single thread.
 //
-//   OMP_NUM_THREADS=1 TACTEX_DATA_DIR=... build/benchmarks/tactex_bench_icp --benchmark_repetitions=5
+//   OMP_NUM_THREADS=1 TACTEX_DATA_DIR=... build/benchmarks/tactex_bench_icp --benchmark_repetitions=10
+//       --benchmark_enable_random_interleaving=true
+//
+// (Interleaved repetitions: on a shared machine whose speed drifts over a minute, cases run one
+// after the other compare different machines.)
 //
 // Same inputs for all three (tests/solvers/stanford_bunny.hpp): both scans voxel-downsampled at 2 mm
 // (~7k points each), our PCA normals (1 cm, <= 30 neighbours) on the target, the start 3 deg / 4 mm

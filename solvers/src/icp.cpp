@@ -156,8 +156,13 @@ Pass associate(const Problem& problem, const Isometry3& T_target_source, std::ve
     } else {
       // A stable distance pays when the point moves little: when it moved less than the cap in the
       // last pass. (Also skipping it for near ties, which outrun their tiny margin again and again,
-      // measured slower: their second-nearest search is short.)
-      const float cap = moved_last_sq < stable_cap_sq ? problem.stable_cap : 0.0f;
+      // measured slower: their second-nearest search is short.) The ball asked for is the last
+      // move plus 10 um: Gauss-Newton's steps shrink, so that holds the partner over the next pass
+      // and usually the rest, and the second-nearest search (to d1 + 2 cap) stays short (on the
+      // bunny benchmark 6.0 ms instead of 6.4 ms with the cap at a twentieth of the gate).
+      const float cap = moved_last_sq < stable_cap_sq
+                            ? std::min(problem.stable_cap, std::sqrt(moved_last_sq) + 1e-5f)
+                            : 0.0f;
       // Without a partner of its own (the first pass), the last point's partner: scans and
       // downsampled clouds keep neighbours in order, so it is usually a few millimetres away.
       const std::int32_t hint = partner.match.index >= 0 ? partner.match.index : last_found;

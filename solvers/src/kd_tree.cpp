@@ -251,13 +251,15 @@ int KdTree::nearestStable(const Eigen::Vector3f& query, float max_squared_distan
       best = hint_slot = start_slot;
     }
   }
-  // Subtrees beyond `limit` hold neither a closer nearest point nor a second nearest that could
-  // raise `stable` to the cap: limit = min(second, (d1 + 2 cap)^2).
-  const auto limitOf = [cap](float best_value, float second_value) {
+  // A second nearest point beyond d1 + 2 cap cannot lower `stable` below the cap, so second_sq is
+  // kept clipped to (d1 + 2 cap)^2 (as if a point stood there): then it is also the search's limit,
+  // subtrees beyond it hold neither a closer nearest point nor a second that matters, and the leaf
+  // scans pass only the lanes inside it to the scalar update.
+  const auto clipped = [cap](float best_value, float second_value) {
     const float reach = std::sqrt(best_value) + 2.0f * cap;
     return std::min(second_value, reach * reach);
   };
-  float limit = best < 0 ? bound_sq : limitOf(best_sq, second_sq);
+  if (best >= 0) second_sq = clipped(best_sq, second_sq);
   const Query4 q4(query);
   search(
       start_slot, query,
@@ -276,11 +278,11 @@ int KdTree::nearestStable(const Eigen::Vector3f& query, float max_squared_distan
             } else {
               second_sq = d[lane];
             }
-            limit = limitOf(best_sq, second_sq);
+            second_sq = clipped(best_sq, second_sq);
           }
         }
       },
-      [&] { return limit; });
+      [&] { return second_sq; });
   if (best < 0) return -1;
   squared_distance = best_sq;
   const float d2 = std::sqrt(std::min(second_sq, max_squared_distance));
