@@ -201,6 +201,11 @@ TrackSummary trackCapture(const TrackOptions& options, const Scene* scene) {
                        {"averaged", tr.averaged}, {"tilt_deg", r.tilt_deg}, {"free_space", r.free_space}}},
          {"seconds", {{"change_sets", r.seconds_change_sets}, {"tracking", r.seconds_tracking}, {"model", r.seconds_model},
                       {"total", r.seconds_total}}}});
+    json others = json::array();  // other models the same transition moved, registered apart
+    for (const perception::StepReport::OtherMotion& other : r.also_moved)
+      others.push_back({{"model", other.model}, {"minus", other.minus}, {"tracked", other.tracked},
+                        {"T_motion_camera", matrix(other.T_motion)}, {"free_space", other.free_space}});
+    j["steps"].back()["also_moved"] = others;
   }
   summary.seconds_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["seconds_total"] = summary.seconds_total;

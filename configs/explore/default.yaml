@@ -69,6 +69,7 @@ tracking:
   min_moved_pixels: 150
   model: {voxel: 0.002}
   model_support_margin: 0.004
+  other_motions: true
   projection: {close_radius: 1, occlusion_tolerance: 0.01, see_through_tolerance: 0.015, splat_size: 0.002}
   relocalize: true
   relocalize_max_free_space: 0.03

@@ -386,6 +386,13 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
         tj["tracking"] = {{"status", perception::toString(r.tracking.status)}, {"fitness", r.tracking.fitness},
                           {"inlier_rmse_m", r.tracking.inlier_rmse}, {"iterations", r.tracking.iterations},
                           {"free_space", r.free_space}, {"relocalized", r.relocalized}};
+        if (!r.also_moved.empty()) {
+          json others = json::array();
+          for (const perception::StepReport::OtherMotion& other : r.also_moved)
+            others.push_back({{"model", other.model}, {"minus", other.minus}, {"tracked", other.tracked},
+                              {"free_space", other.free_space}});
+          tj["also_moved"] = others;
+        }
         if (r.split_explained[0] >= 0.0)
           tj["split"] = {{"explained_one", r.split_explained[0]}, {"explained_two", r.split_explained[1]}, {"model", r.split_model}};
         if (st.tracked) tj["perceived"] = motionJson(st.perceived);

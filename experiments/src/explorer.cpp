@@ -327,6 +327,9 @@ class Explorer {
     if (!step.moved_model.empty() && step.moved_model != o.id)
       result_.warnings.push_back("the push after state " + std::to_string(step.from_state) + " aimed at " + o.id + " moved " +
                                  step.moved_model);
+    for (const perception::StepReport::OtherMotion& other : step.report.also_moved)
+      result_.warnings.push_back("the push after state " + std::to_string(step.from_state) + " aimed at " + o.id + " also moved " +
+                                 other.model + (other.tracked ? " (tracked apart)" : " (its motion unknown: its model restarts)"));
     const perception::ObjectModel* m = model(o.id);
     if (!step.action.landed) o.model_sizes.push_back(m ? m->size() : 0);  // a landing saw nothing new: not in the growth window
     if (step.moved_model != o.id || !step.tracked) return false;

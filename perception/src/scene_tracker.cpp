@@ -300,7 +300,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   ChangeSets raw = all;
   keepObjectChanges(raw, P, Q, nullptr);
   int moved = -1;
-  std::vector<Image<std::uint8_t>> old_masks(models_.size());
+  std::vector<Image<std::uint8_t>> old_masks(models_.size()), near_masks(models_.size());
   if (raw.minus.size() + raw.plus.size() >= static_cast<size_t>(settings_.min_moved_pixels)) {
     size_t best = 0;
     for (size_t m = 0; m < models_.size(); ++m) {
@@ -310,6 +310,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
       Image<std::uint8_t> near = partialMask(models_[m], n);
       for (size_t i = 0; i < near.size(); ++i) near.data[i] |= old_masks[m].data[i];
       near = dilateMask(near, 3);
+      near_masks[m] = near;
       size_t on = 0;
       for (const std::uint32_t i : raw.minus) on += near.data[i] != 0;
       for (const std::uint32_t i : raw.plus) on += near.data[i] != 0;
@@ -346,6 +347,36 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     moved = static_cast<int>(models_.size()) - 1;
     report.new_model = true;
   }
+  // 2b. Other known models the same push moved (shoved by the pushed object, or moving with it):
+  // where such a model stood, at least min_moved_pixels of its mask turned farther (it left them; a
+  // model the pushed one now only hides turns closer). Its pixels (near its mask, off the pushed
+  // model's) leave this motion's change sets, and it is registered to the new view apart (step 4c).
+  std::vector<size_t> others;
+  std::vector<std::vector<std::uint32_t>> others_minus;
+  Image<std::uint8_t> theirs;
+  if (settings_.other_motions) {
+    const size_t me = static_cast<size_t>(moved);
+    const Image<std::uint8_t>* mine = me < near_masks.size() && !near_masks[me].empty() ? &near_masks[me] : nullptr;
+    for (size_t m = 0; m < old_masks.size(); ++m) {
+      if (m == me || old_masks[m].empty()) continue;
+      std::vector<std::uint32_t> left;
+      for (const std::uint32_t i : all.minus)
+        if (old_masks[m].data[i] && !(mine && mine->data[i])) left.push_back(i);
+      if (left.size() < static_cast<size_t>(settings_.min_moved_pixels)) continue;
+      others.push_back(m);
+      others_minus.push_back(std::move(left));
+    }
+    if (!others.empty()) {
+      theirs = Image<std::uint8_t>(P.width(), P.height(), 0);
+      for (const size_t m : others)
+        for (size_t i = 0; i < theirs.size(); ++i) theirs.data[i] |= near_masks[m].data[i] && !(mine && mine->data[i]);
+      const auto outside = [&](std::vector<std::uint32_t>& pixels) {
+        pixels.erase(std::remove_if(pixels.begin(), pixels.end(), [&](std::uint32_t i) { return theirs.data[i] != 0; }), pixels.end());
+      };
+      outside(c.minus);
+      outside(c.plus);
+    }
+  }
   ObjectModel& model = models_[static_cast<size_t>(moved)];
   report.model = model.id();
   report.change_sets = c;
@@ -353,7 +384,8 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   // 3. Enlarged change sets (end of thesis Sec. 3.2): compare with the views of earlier states in which
   // only this object had moved since.
   std::vector<std::uint32_t> minus = c.minus, plus = c.plus;
-  if (settings_.enlarge_change_sets && (minus.size() < static_cast<size_t>(settings_.enlarge_below) ||
+  // (Not when another model moved too: the earlier views' differences would hold its motion.)
+  if (settings_.enlarge_change_sets && others.empty() && (minus.size() < static_cast<size_t>(settings_.enlarge_below) ||
                                         plus.size() < static_cast<size_t>(settings_.enlarge_below))) {
     // Only around this motion's changes: the object stood and stands within max_motion of them.
     const int W = P.width(), H = P.height();
@@ -391,6 +423,27 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
       minus = unite(c.minus, enlarged.minus);
       plus = unite(c.plus, enlarged.plus);
     }
+  }
+  // 2c. Each other moved model (2b) registered to the new view from where it stood (relocalize, from
+  // identity). Where it now stands (its projection at the registered pose) leaves the pushed model's
+  // C+ and is its own. No registration passing the free-space test: its motion is unknown, and its
+  // model restarts from what appeared there (ObjectModel::addTransition, untracked).
+  std::vector<Relocalization> others_found;
+  std::vector<std::vector<std::uint32_t>> others_plus(others.size());
+  for (size_t k = 0; k < others.size(); ++k) {
+    const ObjectModel& other = models_[others[k]];
+    others_found.push_back(relocalize(other, n, Q, foreground_.back(), {}, Isometry3::Identity()));
+    if (!others_found.back().ok) continue;
+    ProjectionSettings projection = settings_.projection;
+    projection.splat_size = std::max(projection.splat_size, settings_.model.voxel);
+    const Image<std::uint8_t> now = dilateMask(
+        projectPoints(other.pointsAt(n), others_found.back().registration.T_target_source * other.T_camera_obj(n), camera_.K,
+                      projection, &Q.frame.depth)
+            .mask,
+        2);
+    for (const std::uint32_t i : all.plus)
+      if (now.data[i]) others_plus[k].push_back(i);
+    plus.erase(std::remove_if(plus.begin(), plus.end(), [&](std::uint32_t i) { return now.data[i] != 0; }), plus.end());
   }
   report.minus = minus.size();
   report.plus = plus.size();
@@ -432,64 +485,19 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     report.free_space = freeSpaceFraction(moved_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
     if (report.free_space > settings_.max_free_space) report.tracking.status = TrackingStatus::kInconsistent;
   }
-  // Recovery: the whole model registered to the new view, from the failed estimate, identity and
-  // the estimate turned by a quarter and a half about the support's normal (a box's symmetric
-  // flips match its change sets); the hypothesis the view contradicts least is kept when it
-  // passes the free-space test.
+  // Recovery: the whole model registered to the new view (relocalize).
   const bool failed = report.tracking.status == TrackingStatus::kInconsistent || report.tracking.status == TrackingStatus::kNotConverged;
-  if (failed && settings_.relocalize && model.segmentStart() <= n &&
-      model.size() >= static_cast<size_t>(settings_.free_space_min_points)) {
-    const Eigen::Isometry3f T_n = model.T_camera_obj(n).cast<float>();
-    std::vector<Eigen::Vector3f> points, normals;
-    for (size_t i = 0; i < model.size(); ++i) {
-      points.push_back(T_n * model.points()[i]);
-      normals.push_back(T_n.linear() * model.normals()[i]);
-    }
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3f& p : points) centroid += p.cast<double>();
-    centroid /= static_cast<double>(points.size());
-    const Eigen::Vector3d up = plane_.status == PlaneFitStatus::kOk ? plane_.plane.normal : Eigen::Vector3d::UnitZ();
-    // Where the object now shows itself: the centroid of C+ (plus the model's height above it).
-    Eigen::Vector3d appeared = Eigen::Vector3d::Zero();
-    size_t count = 0;
-    for (const std::uint32_t i : plus)
-      if (Q.cloud.points[i].allFinite()) appeared += Q.cloud.points[i].cast<double>(), ++count;
-    std::vector<Isometry3> hypotheses;
-    const auto turned = [&](const Isometry3& T, double angle, const Eigen::Vector3d& to) {
-      Isometry3 turn = Isometry3::Identity();  // about the support normal through the moved centroid, then shifted
-      const Eigen::Vector3d at = T * centroid;
-      turn.linear() = Eigen::AngleAxisd(angle, up).toRotationMatrix();
-      turn.translation() = at - turn.linear() * at + (to - at) - (to - at).dot(up) * up;
-      return turn * T;
-    };
-    hypotheses.push_back(report.tracking.T_motion);
-    hypotheses.push_back(Isometry3::Identity());
-    for (const double quarter : {0.5, -0.5, 1.0}) hypotheses.push_back(turned(report.tracking.T_motion, quarter * M_PI, report.tracking.T_motion * centroid));
-    if (count > 0) {  // every 30 degrees about the support's normal, moved onto C+
-      appeared /= static_cast<double>(count);
-      for (int k = 0; k < 12; ++k) hypotheses.push_back(turned(Isometry3::Identity(), k * M_PI / 6.0, appeared));
-    }
-    double best = settings_.relocalize_max_free_space;
-    for (const Isometry3& h : hypotheses) {
-      bool ok = false;
-      const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, settings_.tracking, support_normal, ok);
-      if (!ok) continue;
-      std::vector<Eigen::Vector3f> candidate_points;
-      const Eigen::Isometry3f T = r.T_target_source.cast<float>();
-      for (const Eigen::Vector3f& p : points) candidate_points.push_back(T * p);
-      const double fs = freeSpaceFraction(candidate_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
-      const double tilt = std::acos(std::clamp((r.T_target_source.linear() * up).dot(up), -1.0, 1.0)) * 180.0 / M_PI;
-      if (fs <= best && tilt <= settings_.max_tilt_deg) {
-        best = fs;
-        report.tracking.T_motion = r.T_target_source;
-        report.tracking.status = TrackingStatus::kOk;
-        report.tracking.fitness = r.fitness;
-        report.tracking.inlier_rmse = r.inlier_rmse;
-        report.tracking.forward.information = r.information;  // of the whole model's registration
-        report.free_space = fs;
-        report.tilt_deg = tilt;
-        report.relocalized = true;
-      }
+  if (failed && settings_.relocalize) {
+    Relocalization r = relocalize(model, n, Q, use_Q, plus, report.tracking.T_motion);
+    if (r.ok) {
+      report.tracking.T_motion = r.registration.T_target_source;
+      report.tracking.status = TrackingStatus::kOk;
+      report.tracking.fitness = r.registration.fitness;
+      report.tracking.inlier_rmse = r.registration.inlier_rmse;
+      report.tracking.forward.information = r.registration.information;  // of the whole model's registration
+      report.free_space = r.free_space;
+      report.tilt_deg = r.tilt_deg;
+      report.relocalized = true;
     }
   }
   // 4b. Two objects moved at once (touching objects, one candidate, pushed apart): no single motion
@@ -589,13 +597,35 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     above(plus, Q);
     above(other_minus, P);
     above(other_plus, Q);
+    for (std::vector<std::uint32_t>& pixels : others_minus) above(pixels, P);
+    for (std::vector<std::uint32_t>& pixels : others_plus) above(pixels, Q);
   }
   addChangeSets(model, P, Q, n, report.tracking, report.tracking.status == TrackingStatus::kOk, std::move(minus),
                 std::move(plus));
   model.movable = true;
+  for (size_t k = 0; k < others.size(); ++k) {  // 2b-2c: moved too, tracked apart (or restarted)
+    ObjectModel& other = models_[others[k]];
+    const Relocalization& found = others_found[k];
+    TrackingResult tracking;
+    tracking.status = found.ok ? TrackingStatus::kOk : TrackingStatus::kNotConverged;
+    if (found.ok) {
+      tracking.T_motion = found.registration.T_target_source;
+      tracking.fitness = found.registration.fitness;
+      tracking.inlier_rmse = found.registration.inlier_rmse;
+      tracking.forward.information = found.registration.information;
+    }
+    StepReport::OtherMotion reported;
+    reported.model = other.id();
+    reported.minus = others_minus[k].size();
+    reported.tracked = found.ok;
+    reported.T_motion = tracking.T_motion;
+    reported.free_space = found.free_space;
+    report.also_moved.push_back(reported);
+    addChangeSets(other, P, Q, n, tracking, found.ok, std::move(others_minus[k]), std::move(others_plus[k]));
+  }
   for (size_t m = 0; m < models_.size(); ++m)
-    if (static_cast<int>(m) != moved) models_[m].addStillState();
-  moved_model_.push_back(moved);
+    if (static_cast<int>(m) != moved && std::find(others.begin(), others.end(), m) == others.end()) models_[m].addStillState();
+  moved_model_.push_back(others.empty() ? moved : -2);  // -2: several moved (no enlargement across it)
   if (!other_minus.empty()) {  // the second object of a split (4b), a model of its own
     ObjectModel second("o" + std::to_string(next_id_++), 0, settings_.model);
     for (int st = 0; st < n; ++st) second.addStillState();  // it stood still until now
@@ -608,6 +638,70 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   report.seconds_model = seconds(t);
   report.seconds_total = seconds(t0);
   return report;
+}
+
+/// The whole model (as it stood in state n) registered to the view Q, from `estimate`, identity and
+/// the estimate turned by a quarter and a half about the support's normal (a box's symmetric flips
+/// match its change sets), and, when `plus` (pixels of Q where something appeared) is not empty,
+/// every 30 degrees about the normal moved onto their centroid; the hypothesis the view contradicts
+/// least is kept when it passes the free-space test (relocalize_max_free_space) and the tilt test.
+SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, int n, const Observation& Q,
+                                                      const std::vector<std::uint8_t>& use_Q,
+                                                      const std::vector<std::uint32_t>& plus,
+                                                      const Isometry3& estimate) const {
+  Relocalization out;
+  if (model.segmentStart() > n || model.size() < static_cast<size_t>(settings_.free_space_min_points)) return out;
+  const Eigen::Vector3d support_normal =
+      plane_.status == PlaneFitStatus::kOk ? plane_.plane.normal : Eigen::Vector3d::Zero();
+  const Eigen::Isometry3f T_n = model.T_camera_obj(n).cast<float>();
+  std::vector<Eigen::Vector3f> points, normals;
+  for (size_t i = 0; i < model.size(); ++i) {
+    points.push_back(T_n * model.points()[i]);
+    normals.push_back(T_n.linear() * model.normals()[i]);
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : points) centroid += p.cast<double>();
+  centroid /= static_cast<double>(points.size());
+  const Eigen::Vector3d up = plane_.status == PlaneFitStatus::kOk ? plane_.plane.normal : Eigen::Vector3d::UnitZ();
+  // Where the object now shows itself: the centroid of C+ (plus the model's height above it).
+  Eigen::Vector3d appeared = Eigen::Vector3d::Zero();
+  size_t count = 0;
+  for (const std::uint32_t i : plus)
+    if (Q.cloud.points[i].allFinite()) appeared += Q.cloud.points[i].cast<double>(), ++count;
+  std::vector<Isometry3> hypotheses;
+  const auto turned = [&](const Isometry3& T, double angle, const Eigen::Vector3d& to) {
+    Isometry3 turn = Isometry3::Identity();  // about the support normal through the moved centroid, then shifted
+    const Eigen::Vector3d at = T * centroid;
+    turn.linear() = Eigen::AngleAxisd(angle, up).toRotationMatrix();
+    turn.translation() = at - turn.linear() * at + (to - at) - (to - at).dot(up) * up;
+    return turn * T;
+  };
+  hypotheses.push_back(estimate);
+  hypotheses.push_back(Isometry3::Identity());
+  for (const double quarter : {0.5, -0.5, 1.0}) hypotheses.push_back(turned(estimate, quarter * M_PI, estimate * centroid));
+  if (count > 0) {  // every 30 degrees about the support's normal, moved onto C+
+    appeared /= static_cast<double>(count);
+    for (int k = 0; k < 12; ++k) hypotheses.push_back(turned(Isometry3::Identity(), k * M_PI / 6.0, appeared));
+  }
+  double best = settings_.relocalize_max_free_space;
+  for (const Isometry3& h : hypotheses) {
+    bool ok = false;
+    const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, settings_.tracking, support_normal, ok);
+    if (!ok) continue;
+    std::vector<Eigen::Vector3f> candidate_points;
+    const Eigen::Isometry3f T = r.T_target_source.cast<float>();
+    for (const Eigen::Vector3f& p : points) candidate_points.push_back(T * p);
+    const double fs = freeSpaceFraction(candidate_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
+    const double tilt = std::acos(std::clamp((r.T_target_source.linear() * up).dot(up), -1.0, 1.0)) * 180.0 / M_PI;
+    if (fs <= best && tilt <= settings_.max_tilt_deg) {
+      best = fs;
+      out.ok = true;
+      out.registration = r;
+      out.free_space = fs;
+      out.tilt_deg = tilt;
+    }
+  }
+  return out;
 }
 
 /// Nothing moved although the robot pushed at `pushed`: the object there is not movable (thesis

@@ -235,6 +235,7 @@ void defaultScenePushes(SensorSpec::Noise noise) {
     if (!object.symmetric) {
       EXPECT_EQ(r.tracking.status, TrackingStatus::kOk) << id << ": " << describe(r);
     }
+    EXPECT_TRUE(r.also_moved.empty()) << id << ": one object moved, " << r.also_moved.size() << " more reported";
     const bool first_push = model_of[s.object].empty();
     if (first_push) {
       EXPECT_TRUE(r.new_model) << id;
@@ -269,6 +270,58 @@ void defaultScenePushes(SensorSpec::Noise noise) {
 
 TEST(SceneTracker, EachPushedObjectOfTheDefaultSceneGetsItsOwnModel) { defaultScenePushes(SensorSpec::Noise::kKinect); }
 TEST(SceneTracker, EachPushedObjectOfTheDefaultSceneGetsItsOwnModelNoiseFree) { defaultScenePushes(SensorSpec::Noise::kNone); }
+
+// One push moved two known objects (one shoved into the other, or both moving): the second is
+// reported, kept out of the first's change sets and registered apart; both pose chains follow the
+// truth and neither model bleeds onto the other object.
+void twoObjectsInOneStep(SensorSpec::Noise noise) {
+  Scene scene = test::defaultScene();
+  scene.sensor.noise = noise;
+  World world(scene);
+  ASSERT_EQ(world.scene().objects[0].id, "book");
+  ASSERT_EQ(world.scene().objects[1].id, "cereal");
+  SceneTracker tracker(world.camera());
+  ASSERT_EQ(tracker.start(world.observe()).status, PlaneFitStatus::kOk);
+  std::string model_of[2];
+  world.push(0, 0.04, 0.0, 10.0);
+  model_of[0] = tracker.step(world.observe()).model;
+  world.push(1, 0.0, -0.04, -8.0);
+  model_of[1] = tracker.step(world.observe()).model;
+  ASSERT_FALSE(model_of[0].empty());
+  ASSERT_FALSE(model_of[1].empty());
+  ASSERT_NE(model_of[0], model_of[1]);
+  world.push(0, 0.02, -0.03, -6.0);
+  world.push(1, 0.03, -0.01, 7.0);
+  const StepReport r = tracker.step(world.observe());
+  ASSERT_EQ(r.outcome, StepOutcome::kMoved) << describe(r);
+  ASSERT_TRUE(r.model == model_of[0] || r.model == model_of[1]) << r.model;
+  ASSERT_EQ(r.also_moved.size(), 1u) << "the second motion was not reported";
+  const std::string second = r.model == model_of[0] ? model_of[1] : model_of[0];
+  EXPECT_EQ(r.also_moved[0].model, second);
+  EXPECT_TRUE(r.also_moved[0].tracked);
+  EXPECT_GE(r.also_moved[0].minus, 150u);
+  for (size_t k = 0; k < 2; ++k) {
+    const ObjectModel* m = findModel(tracker, model_of[k]);
+    ASSERT_NE(m, nullptr);
+    ASSERT_EQ(m->lastState(), 3);
+    const Error e = poseError(modelMotion(*m, 2, 3), world.cameraMotion(2, 3, k), world.centroidCamera(2, k));
+    const Image<std::uint8_t> projected = tracker.projectedMask(*m, 3).mask, truth = world.truthMask(3, k);
+    const double on_object = precision(projected, truth);
+    std::cout << "[ measured ] " << name(noise) << ", two objects in one step, " << world.scene().objects[k].id
+              << (model_of[k] == r.model ? " (tracked)" : " (also moved, registered apart)") << ": error " << e.mm << " mm, "
+              << e.deg << " deg; IoU " << iou(projected, truth) << ", precision " << on_object << "\n";
+    EXPECT_LE(e.mm, 3.0) << model_of[k];
+    EXPECT_LE(e.deg, 1.0) << model_of[k];
+    EXPECT_GE(on_object, 0.9) << model_of[k];
+  }
+}
+
+TEST(SceneTracker, APushThatMovesTwoKnownObjectsReportsTheSecondAndTracksItApart) {
+  twoObjectsInOneStep(SensorSpec::Noise::kKinect);
+}
+TEST(SceneTracker, APushThatMovesTwoKnownObjectsReportsTheSecondAndTracksItApartNoiseFree) {
+  twoObjectsInOneStep(SensorSpec::Noise::kNone);
+}
 
 Observation blank(const PinholeCamera& camera, int state) {
   RgbdFrame f;

@@ -53,6 +53,9 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   double split_min_gain = 0.2;       // the other view's surface, and this much more than the one motion
   double model_support_margin = 0.004;  // m: change-set points this close to the plane are not added to the
                                        // model (the table at the object's foot: mixed pixels, noise); 0 off
+  bool other_motions = true;  // a push that also moved another known model (at least min_moved_pixels of
+                              // its projected mask turned farther: it left them) reports it, keeps its
+                              // pixels out of the pushed model and registers it apart (see step)
   bool relocalize = true;  // an inconsistent or unconverged motion is recovered, when it can be, by
                            // registering the whole model to the new view (see SceneTracker::step) ...
   double relocalize_max_free_space = 0.03;  // ... accepted when the view sees through at most this
@@ -78,6 +81,14 @@ struct StepReport {
   double tilt_deg = 0.0;              // angle by which the motion turns the support's normal
   double free_space = 0.0;            // fraction of the moved model's points the new view sees through (-1: not tested)
   bool relocalized = false;           // the motion came from registering the whole model (recovery)
+  struct OtherMotion {                // another known model the same push moved (other_motions)
+    std::string model;
+    size_t minus = 0;                 // its changed pixels: where it stood and stands no more
+    bool tracked = false;             // registered to the new view; else its model restarts (unknown motion)
+    Isometry3 T_motion = Isometry3::Identity();  // camera frame, when tracked
+    double free_space = -1.0;         // of the registration, when tracked
+  };
+  std::vector<OtherMotion> also_moved;
   std::string split_model;            // two objects moved: the second's new model ("" none) ...
   TrackingResult split_tracking;      // ... and its motion
   std::array<double, 2> split_explained{{-1.0, -1.0}};  // tried: share of change-set points one / two motions explain
@@ -123,6 +134,13 @@ class SceneTracker {
   void keepObjectChanges(ChangeSets& c, const Observation& P, const Observation& Q,
                          const Image<std::uint8_t>* old_mask) const;
   void markNotMovable(const Eigen::Vector3d& pushed_camera, int state, StepReport& report);
+  struct Relocalization {
+    bool ok = false;
+    solvers::IcpResult registration;  // T_target_source: the motion (camera frame)
+    double free_space = -1.0, tilt_deg = 0.0;
+  };
+  Relocalization relocalize(const ObjectModel& model, int n, const Observation& Q, const std::vector<std::uint8_t>& use_Q,
+                            const std::vector<std::uint32_t>& plus, const Isometry3& estimate) const;
 
   PinholeCamera camera_;
   SceneTrackerSettings settings_;
@@ -131,7 +149,7 @@ class SceneTracker {
   PlaneFitResult plane_;
   CandidateResult candidates_;
   std::vector<ObjectModel> models_;
-  std::vector<int> moved_model_;  // per transition: index of the model that moved, -1 none
+  std::vector<int> moved_model_;  // per transition: index of the model that moved, -1 none, -2 several
   int next_id_ = 0;
 };
 
