@@ -204,10 +204,14 @@ const PlaneFitResult& SceneTracker::start(Observation first) {
 }
 
 ProjectedMask SceneTracker::projectedMask(const ObjectModel& model, int state) const {
-  const Observation& view = observations_.at(static_cast<size_t>(state));
+  return projectAt(model.pointsAt(state), model.T_camera_obj(state), observations_.at(static_cast<size_t>(state)));
+}
+
+ProjectedMask SceneTracker::projectAt(const std::vector<Eigen::Vector3f>& points_obj, const Isometry3& T_camera_obj,
+                                      const Observation& view) const {
   ProjectionSettings projection = settings_.projection;  // splats no smaller than the model's spacing
   projection.splat_size = std::max(projection.splat_size, settings_.model.voxel);
-  return projectPoints(model.pointsAt(state), model.T_camera_obj(state), camera_.K, projection, &view.frame.depth);
+  return projectPoints(points_obj, T_camera_obj, camera_.K, projection, &view.frame.depth);
 }
 
 Image<std::uint8_t> SceneTracker::surfaceMask(const ObjectModel& model, int state, double depth_tolerance) const {
@@ -350,10 +354,9 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   // 2b. Other known models the same push moved (shoved by the pushed object, or moving with it):
   // where such a model stood, at least min_moved_pixels of its mask turned farther (it left them; a
   // model the pushed one now only hides turns closer). Its pixels (near its mask, off the pushed
-  // model's) leave this motion's change sets, and it is registered to the new view apart (step 4c).
+  // model's) leave this motion's change sets, and it is registered to the new view apart (2c).
   std::vector<size_t> others;
   std::vector<std::vector<std::uint32_t>> others_minus;
-  Image<std::uint8_t> theirs;
   if (settings_.other_motions) {
     const size_t me = static_cast<size_t>(moved);
     const Image<std::uint8_t>* mine = me < near_masks.size() && !near_masks[me].empty() ? &near_masks[me] : nullptr;
@@ -367,7 +370,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
       others_minus.push_back(std::move(left));
     }
     if (!others.empty()) {
-      theirs = Image<std::uint8_t>(P.width(), P.height(), 0);
+      Image<std::uint8_t> theirs(P.width(), P.height(), 0);
       for (const size_t m : others)
         for (size_t i = 0; i < theirs.size(); ++i) theirs.data[i] |= near_masks[m].data[i] && !(mine && mine->data[i]);
       const auto outside = [&](std::vector<std::uint32_t>& pixels) {
@@ -434,13 +437,8 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     const ObjectModel& other = models_[others[k]];
     others_found.push_back(relocalize(other, n, Q, foreground_.back(), {}, Isometry3::Identity()));
     if (!others_found.back().ok) continue;
-    ProjectionSettings projection = settings_.projection;
-    projection.splat_size = std::max(projection.splat_size, settings_.model.voxel);
-    const Image<std::uint8_t> now = dilateMask(
-        projectPoints(other.pointsAt(n), others_found.back().registration.T_target_source * other.T_camera_obj(n), camera_.K,
-                      projection, &Q.frame.depth)
-            .mask,
-        2);
+    const Image<std::uint8_t> now =
+        dilateMask(projectAt(other.pointsAt(n), others_found.back().registration.T_target_source * other.T_camera_obj(n), Q).mask, 2);
     for (const std::uint32_t i : all.plus)
       if (now.data[i]) others_plus[k].push_back(i);
     plus.erase(std::remove_if(plus.begin(), plus.end(), [&](std::uint32_t i) { return now.data[i] != 0; }), plus.end());

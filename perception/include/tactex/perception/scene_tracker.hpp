@@ -134,6 +134,9 @@ class SceneTracker {
   void keepObjectChanges(ChangeSets& c, const Observation& P, const Observation& Q,
                          const Image<std::uint8_t>* old_mask) const;
   void markNotMovable(const Eigen::Vector3d& pushed_camera, int state, StepReport& report);
+  /// Points (object frame) projected at T_camera_obj into `view`, occlusion-tested against its depth.
+  ProjectedMask projectAt(const std::vector<Eigen::Vector3f>& points_obj, const Isometry3& T_camera_obj,
+                          const Observation& view) const;
   struct Relocalization {
     bool ok = false;
     solvers::IcpResult registration;  // T_target_source: the motion (camera frame)
