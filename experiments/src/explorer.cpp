@@ -327,6 +327,11 @@ class Explorer {
     if (!step.moved_model.empty() && step.moved_model != o.id)
       result_.warnings.push_back("the push after state " + std::to_string(step.from_state) + " aimed at " + o.id + " moved " +
                                  step.moved_model);
+    if (!step.report.split_model.empty()) {  // two objects in one candidate: the second is explored later
+      split_models_.push_back(step.report.split_model);
+      result_.warnings.push_back("the push after state " + std::to_string(step.from_state) + " showed two objects in " +
+                                 (o.id.empty() ? step.report.model : o.id) + ": " + step.report.split_model + " modelled apart");
+    }
     for (const perception::StepReport::OtherMotion& other : step.report.also_moved)
       result_.warnings.push_back("the push after state " + std::to_string(step.from_state) + " aimed at " + o.id + " also moved " +
                                  other.model + (other.tracked ? " (tracked apart)" : " (its motion unknown: its model restarts)"));
@@ -428,16 +433,12 @@ class Explorer {
       return followModel(static_cast<int>(k));
     }
     account(o, step);
-    if (!step.report.split_model.empty()) split_models_.push_back(step.report.split_model);
-    if (!step.report.split_model.empty())
-      result_.warnings.push_back("the initial push after state " + std::to_string(step.from_state) + " moved two objects: " + o.id +
-                                 " and " + step.report.split_model + " (modelled apart)");
     result_.objects.push_back(o);
     record(std::move(step));
     followModel(object_index);
   }
 
-  /// A model split off by a push (split_motions) of at least explore.min_model_points that no
+  /// A model split off by a push (split_motions, split_parts) of at least explore.min_model_points that no
   /// object entry has explored yet.
   std::string unexploredModel() const {
     for (const perception::ObjectModel& m : tracker_->models()) {

@@ -145,6 +145,7 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.value("split_distance", s.split_distance);
   v.value("split_min_explained", s.split_min_explained);
   v.value("split_min_gain", s.split_min_gain);
+  v.value("split_parts", s.split_parts);
   v.value("other_motions", s.other_motions);
   v.value("relocalize", s.relocalize);
   v.value("relocalize_max_free_space", s.relocalize_max_free_space);

@@ -1,6 +1,9 @@
 #include <tactex/perception/object_model.hpp>
 
+#include <tactex/solvers/correspondence.hpp>
+
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace tactex::perception {
@@ -113,5 +116,79 @@ void ObjectModel::addTransition(ModelTransition transition, const std::vector<Ei
 }
 
 void ObjectModel::addStillState() { T_camera_obj_.push_back(T_camera_obj_.back()); }
+
+void ObjectModel::keepPoints(const std::vector<bool>& keep) {
+  std::vector<std::uint32_t> new_index(points_.size(), std::numeric_limits<std::uint32_t>::max());
+  size_t kept = 0;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    if (!keep[i]) continue;
+    new_index[i] = static_cast<std::uint32_t>(kept);
+    points_[kept] = points_[i], normals_[kept] = normals_[i], sum_points_[kept] = sum_points_[i];
+    sum_normals_[kept] = sum_normals_[i], sum_colors_[kept] = sum_colors_[i], color_weights_[kept] = color_weights_[i];
+    colors_[kept] = colors_[i], weights_[kept] = weights_[i];
+    ++kept;
+  }
+  for (auto* v : {&points_, &normals_, &sum_points_, &sum_normals_, &sum_colors_}) v->resize(kept);
+  color_weights_.resize(kept), colors_.resize(kept), weights_.resize(kept);
+  // The voxel keys stay those the points were inserted under (a running mean may drift off its voxel).
+  std::unordered_map<std::uint64_t, std::uint32_t> index;
+  for (const auto& [key, i] : voxel_index_)
+    if (new_index[i] != std::numeric_limits<std::uint32_t>::max()) index.emplace(key, new_index[i]);
+  voxel_index_ = std::move(index);
+}
+
+ObjectModel ObjectModel::splitOff(const std::vector<bool>& take, std::string id, double max_distance) {
+  if (take.size() != points_.size())
+    throw std::invalid_argument("ObjectModel::splitOff: " + std::to_string(take.size()) + " flags for " +
+                                std::to_string(points_.size()) + " points");
+  ObjectModel other = *this;
+  other.id_ = std::move(id);
+  std::vector<bool> stay(take.size());
+  for (size_t i = 0; i < take.size(); ++i) stay[i] = !take[i];
+  keepPoints(stay);
+  other.keepPoints(take);
+  // Change-set and segment points to the nearer part (obj_0 frame).
+  const auto radius = static_cast<float>(max_distance);
+  const std::vector<Eigen::Vector3f> none;
+  const solvers::NearestNeighborTarget mine(points_, none, radius), theirs(other.points_, none, radius);
+  const auto nearer = [&](const Eigen::Vector3f& p_obj) {  // 0: this part, 1: the other, -1: neither
+    solvers::TargetPoint a, b;
+    const bool in_a = !points_.empty() && mine.find(p_obj, radius, a);
+    const bool in_b = !other.points_.empty() && theirs.find(p_obj, radius, b);
+    if (!in_a && !in_b) return -1;
+    return in_a && (!in_b || a.squared_distance <= b.squared_distance) ? 0 : 1;
+  };
+  for (size_t k = 0; k < transitions_.size(); ++k) {
+    ModelTransition& t = transitions_[k];
+    ModelTransition& u = other.transitions_[k];
+    const Eigen::Isometry3f T_obj_old = T_camera_obj(t.from_state).inverse().cast<float>();
+    const Eigen::Isometry3f T_obj_new = T_camera_obj(t.from_state + 1).inverse().cast<float>();
+    const auto share = [&](std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& pixels,
+                           std::vector<Eigen::Vector3f>& other_points, std::vector<std::uint32_t>& other_pixels,
+                           const Eigen::Isometry3f& T_obj_camera) {
+      std::vector<Eigen::Vector3f> p0, p1;
+      std::vector<std::uint32_t> i0, i1;
+      for (size_t j = 0; j < points.size(); ++j) {
+        const int side = nearer(T_obj_camera * points[j]);
+        if (side < 0) continue;
+        (side == 0 ? p0 : p1).push_back(points[j]);
+        if (j < pixels.size()) (side == 0 ? i0 : i1).push_back(pixels[j]);
+      }
+      points = std::move(p0), pixels = std::move(i0), other_points = std::move(p1), other_pixels = std::move(i1);
+    };
+    share(t.minus, t.minus_pixels, u.minus, u.minus_pixels, T_obj_old);
+    share(t.plus, t.plus_pixels, u.plus, u.plus_pixels, T_obj_new);
+  }
+  for (size_t k = 0; k < archived_.size(); ++k) {
+    std::vector<Eigen::Vector3f> p0, p1;
+    for (const Eigen::Vector3f& p : archived_[k].points) {
+      const int side = nearer(p);
+      if (side >= 0) (side == 0 ? p0 : p1).push_back(p);
+    }
+    archived_[k].points = std::move(p0);
+    other.archived_[k].points = std::move(p1);
+  }
+  return other;
+}
 
 }  // namespace tactex::perception

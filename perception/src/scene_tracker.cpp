@@ -120,16 +120,17 @@ std::vector<T> pick(const std::vector<T>& values, const std::vector<std::uint32_
   return out;
 }
 
-/// Fraction of `points_camera` that the view sees through: every pixel within `lateral` (m, at the
-/// point's depth; at least the 3 x 3 neighbours) of the one the point projects to holds a measured
-/// depth farther than the point by more than the margin, so the point cannot be there (it would hide
-/// that surface). The lateral tolerance keeps a model a few millimetres off (drift) from counting
-/// along its silhouette. Points outside the image or on unmeasured pixels are not counted.
-double freeSpaceFraction(const std::vector<Eigen::Vector3f>& points_camera, const Observation& view, const Intrinsics& K,
-                         const ChangeSetSettings& change_sets, double min_margin, double lateral) {
+/// Per point of `points_camera`: 1 where the view sees through it (every pixel within `lateral` (m,
+/// at the point's depth; at least the 3 x 3 neighbours) of the one the point projects to holds a
+/// measured depth farther than the point by more than the margin, so the point cannot be there: it
+/// would hide that surface), 0 where it does not, -1 outside the image or on unmeasured pixels. The
+/// lateral tolerance keeps a model a few millimetres off (drift) from counting along its silhouette.
+std::vector<std::int8_t> seenThrough(const std::vector<Eigen::Vector3f>& points_camera, const Observation& view, const Intrinsics& K,
+                                     const ChangeSetSettings& change_sets, double min_margin, double lateral) {
   const int W = view.width(), H = view.height();
-  size_t counted = 0, through = 0;
-  for (const Eigen::Vector3f& p : points_camera) {
+  std::vector<std::int8_t> out(points_camera.size(), -1);
+  for (size_t k = 0; k < points_camera.size(); ++k) {
+    const Eigen::Vector3f& p = points_camera[k];
     if (!(p.z() > 0.0f) || !p.allFinite()) continue;
     const int u = static_cast<int>(std::lround(K.fx * p.x() / p.z() + K.cx));
     const int v = static_cast<int>(std::lround(K.fy * p.y() / p.z() + K.cy));
@@ -146,9 +147,18 @@ double freeSpaceFraction(const std::vector<Eigen::Vector3f>& points_camera, cons
         measured = true;
         behind = view.frame.depth.data[i] > p.z() + margin;
       }
-    if (!measured) continue;
-    ++counted;
-    through += behind;
+    if (measured) out[k] = behind ? 1 : 0;
+  }
+  return out;
+}
+
+/// Fraction of the counted points of `points_camera` that the view sees through (seenThrough).
+double freeSpaceFraction(const std::vector<Eigen::Vector3f>& points_camera, const Observation& view, const Intrinsics& K,
+                         const ChangeSetSettings& change_sets, double min_margin, double lateral) {
+  size_t counted = 0, through = 0;
+  for (const std::int8_t f : seenThrough(points_camera, view, K, change_sets, min_margin, lateral)) {
+    counted += f >= 0;
+    through += f == 1;
   }
   return counted ? static_cast<double>(through) / static_cast<double>(counted) : 0.0;
 }
@@ -353,15 +363,24 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   }
   // 2b. Other known models the same push moved (shoved by the pushed object, or moving with it):
   // where such a model stood, at least min_moved_pixels of its mask turned farther (it left them; a
-  // model the pushed one now only hides turns closer). Its pixels (near its mask, off the pushed
+  // model the pushed one now only hides turns closer), and at most a fifth of its mask lies on the
+  // pushed model's. Its pixels (near its mask, off the pushed
   // model's) leave this motion's change sets, and it is registered to the new view apart (2c).
   std::vector<size_t> others;
   std::vector<std::vector<std::uint32_t>> others_minus;
-  if (settings_.other_motions) {
+  // (Only beside a known model: when no model explained the changes, one of the models may be the
+  // pushed object at a wrong place, and its changes are the new model's.)
+  if (settings_.other_motions && !report.new_model) {
     const size_t me = static_cast<size_t>(moved);
     const Image<std::uint8_t>* mine = me < near_masks.size() && !near_masks[me].empty() ? &near_masks[me] : nullptr;
     for (size_t m = 0; m < old_masks.size(); ++m) {
       if (m == me || old_masks[m].empty()) continue;
+      // A model whose mask lies largely on the pushed one's is a second model of the same object
+      // (one restarted after an untracked push), not a second object.
+      size_t on_mask = 0, shared = 0;
+      for (size_t i = 0; i < old_masks[m].size(); ++i)
+        if (old_masks[m].data[i]) ++on_mask, shared += mine && mine->data[i];
+      if (5 * shared > on_mask) continue;
       std::vector<std::uint32_t> left;
       for (const std::uint32_t i : all.minus)
         if (old_masks[m].data[i] && !(mine && mine->data[i])) left.push_back(i);
@@ -482,6 +501,75 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     for (const Eigen::Vector3f& p : model.pointsAt(n)) moved_points.push_back(T * p);
     report.free_space = freeSpaceFraction(moved_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
     if (report.free_space > settings_.max_free_space) report.tracking.status = TrackingStatus::kInconsistent;
+  }
+  // 4d. Part of the model moved (two touching objects in one model, one of them pushed): the
+  // change-set motion is seen through on part of the model only, and that part the view still finds
+  // where it stood. Points the motion contradicts and identity confirms are the still part, points
+  // the motion confirms and identity contradicts the moved one, the others go with the nearer
+  // labelled point; when both parts are large enough and each agrees with the view (free space at
+  // most max_free_space, moved and still), the still part becomes a model of its own.
+  // Enlarged change sets hold every part of the model that moved since that view, so when they failed
+  // the motion tried is that of this transition's own change sets.
+  std::optional<ObjectModel> parted;
+  std::optional<TrackingResult> own;
+  const bool seen_through = report.tracking.status == TrackingStatus::kInconsistent && report.free_space > settings_.max_free_space;
+  if (settings_.split_parts && !report.new_model && !seen_through && report.tracking.status != TrackingStatus::kOk &&
+      report.enlarged_with >= 0 && model.segmentStart() <= n) {
+    own = trackMotion(P, Q, c.minus, c.plus, Isometry3::Identity(), use_P, use_Q, settings_.tracking, support_normal);
+    if (own->status != TrackingStatus::kOk) own.reset();
+  }
+  if (settings_.split_parts && !report.new_model && (seen_through || own) && model.segmentStart() <= n) {
+    const Eigen::Isometry3f T_n = model.T_camera_obj(n).cast<float>();
+    const Eigen::Isometry3f T = (own ? own->T_motion : report.tracking.T_motion).cast<float>();
+    std::vector<Eigen::Vector3f> at_n, moved_points;
+    for (const Eigen::Vector3f& p : model.points()) at_n.push_back(T_n * p), moved_points.push_back(T * (T_n * p));
+    const std::vector<std::int8_t> if_moved = seenThrough(moved_points, Q, camera_.K, settings_.change_sets,
+                                                          settings_.free_space_margin, settings_.free_space_lateral);
+    const std::vector<std::int8_t> if_still = seenThrough(at_n, Q, camera_.K, settings_.change_sets, settings_.free_space_margin,
+                                                          settings_.free_space_lateral);
+    std::vector<Eigen::Vector3f> labelled;
+    std::vector<bool> labelled_still;
+    for (size_t i = 0; i < at_n.size(); ++i) {
+      if (if_moved[i] == 1 && if_still[i] == 0) labelled.push_back(model.points()[i]), labelled_still.push_back(true);
+      if (if_moved[i] == 0 && if_still[i] == 1) labelled.push_back(model.points()[i]), labelled_still.push_back(false);
+    }
+    size_t still_count = 0;
+    for (const bool b : labelled_still) still_count += b;
+    const auto enough = static_cast<size_t>(settings_.free_space_min_points);
+    if (still_count >= enough && labelled.size() - still_count >= enough) {
+      const float reach = 0.05f;  // m: farther from every labelled point, a point stays with the moved part
+      const solvers::NearestNeighborTarget index(labelled, {}, reach);
+      std::vector<bool> still(at_n.size(), false);
+      std::vector<Eigen::Vector3f> moving_part, still_part;
+      for (size_t i = 0; i < at_n.size(); ++i) {
+        solvers::TargetPoint hit;
+        still[i] = index.find(model.points()[i], reach, hit) && labelled_still[static_cast<size_t>(hit.index)];
+        (still[i] ? still_part : moving_part).push_back(still[i] ? at_n[i] : moved_points[i]);
+      }
+      const auto fraction = [&](const std::vector<Eigen::Vector3f>& points) {
+        return freeSpaceFraction(points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
+      };
+      const double moving_free = fraction(moving_part), still_free = fraction(still_part);
+      if (still_part.size() >= enough && moving_part.size() >= enough && moving_free <= settings_.max_free_space &&
+          still_free <= settings_.max_free_space) {
+        parted = model.splitOff(still, "o" + std::to_string(next_id_++));
+        report.split_model = parted->id();
+        report.split_tracking.status = TrackingStatus::kOk;  // it stood still
+        if (own) {
+          own->seconds += report.tracking.seconds;
+          report.tracking = std::move(*own);
+          minus = c.minus, plus = c.plus;
+          report.minus = minus.size(), report.plus = plus.size();
+          report.enlarged_with = -1;
+        }
+        report.tracking.status = TrackingStatus::kOk;
+        report.free_space = moving_free;
+        // Enlarged change sets may hold where the parted object moved before: not this motion's.
+        const Image<std::uint8_t> there = dilateMask(projectAt(parted->points(), parted->T_camera_obj(n), P).mask, 2);
+        minus.erase(std::remove_if(minus.begin(), minus.end(), [&](std::uint32_t i) { return there.data[i] != 0; }), minus.end());
+        plus.erase(std::remove_if(plus.begin(), plus.end(), [&](std::uint32_t i) { return there.data[i] != 0; }), plus.end());
+      }
+    }
   }
   // Recovery: the whole model registered to the new view (relocalize).
   const bool failed = report.tracking.status == TrackingStatus::kInconsistent || report.tracking.status == TrackingStatus::kNotConverged;
@@ -624,6 +712,10 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   for (size_t m = 0; m < models_.size(); ++m)
     if (static_cast<int>(m) != moved && std::find(others.begin(), others.end(), m) == others.end()) models_[m].addStillState();
   moved_model_.push_back(others.empty() ? moved : -2);  // -2: several moved (no enlargement across it)
+  if (parted) {  // 4d: the part that stood still
+    parted->addStillState();
+    models_.push_back(std::move(*parted));
+  }
   if (!other_minus.empty()) {  // the second object of a split (4b), a model of its own
     ObjectModel second("o" + std::to_string(next_id_++), 0, settings_.model);
     for (int st = 0; st < n; ++st) second.addStillState();  // it stood still until now

@@ -107,6 +107,32 @@ TEST(Explore, ACandidateOutOfReachIsListedAndNotPushed) {
   EXPECT_EQ(s["unmatched_true_objects"], json::array({"far"}));
 }
 
+// One candidate, two objects: the boxes touch, the first push moves both (one model), a later push
+// moves one of them and the part that stood still is split off and explored as an object of its own
+// (tracking.split_parts). Seeds 0, 2 and 3 separate them on this scene, seed 1 does not
+// (notebooks_docs/explore.md); the test runs seed 0.
+TEST(Explore, TwoTouchingBoxesBecomeTwoObjects) {
+  const json s = explore("touching", R"(
+  - {id: left, shape: {type: box, size: [0.08, 0.08, 0.07]}, pose: {x: -0.0346, y: 0.03, yaw_deg: 30}, mass: 0.3, color: [200, 60, 60]}
+  - {id: right, shape: {type: box, size: [0.08, 0.08, 0.07]}, pose: {x: 0.0346, y: 0.07, yaw_deg: 30}, mass: 0.3, color: [60, 60, 200]}
+)", "--no-pictures --seed 0");
+  ASSERT_EQ(s.value("status", ""), "ok") << s.dump();
+  bool split = false;
+  for (const json& w : s["warnings"]) split = split || w.get<std::string>().find("showed two objects") != std::string::npos;
+  EXPECT_TRUE(split) << s["warnings"].dump();
+  for (const char* box : {"left", "right"}) {
+    double best_recall = 0.0, its_false_positives = 1.0;
+    for (const json& o : s["objects"])
+      if (o.value("true_id", "") == box && o["segmentation"]["recall"].get<double>() > best_recall) {
+        best_recall = o["segmentation"]["recall"].get<double>();
+        its_false_positives = o["segmentation"]["false_positive_rate"].get<double>();
+      }
+    EXPECT_GE(best_recall, 0.8) << box << ": " << s["objects"].dump();
+    EXPECT_LE(its_false_positives, 0.1) << box;
+  }
+  EXPECT_TRUE(s["unmatched_true_objects"].empty()) << s["unmatched_true_objects"].dump();
+}
+
 TEST(Explore, BadConfigurationsFailWithOneLineAndWriteNothing) {
   const fs::path dir = test::scratchFolder("explore_bad_config");
   test::writeText((dir / "bad.yaml").string(), "planner:\n  xi1: 0.5\n  xi3: 0.5\n");

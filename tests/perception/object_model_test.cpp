@@ -227,6 +227,39 @@ TEST(ObjectModel, AnUntrackedTransitionMovesThePoseAndAddsOnlyCPlus) {
   EXPECT_LT(farthestFrom(all, m.points()), 1e-5);
 }
 
+TEST(ObjectModel, SplitOffMovesThePointsAndTheirChangeSetsIntoAModelWithTheSamePoseChain) {
+  // Two patches 6 cm apart along x (two touching objects' surfaces seen as one model), moved by T1
+  // with C- and C+ of both; the second patch is split off.
+  Points a = boxSurface(0, 10), b = transformed(motion(0.06, 0.0, 0.0, 0.0), boxSurface(0, 10));
+  Points both = a;
+  both.insert(both.end(), b.begin(), b.end());
+  const Isometry3 T1 = motion(0.04, 0.0, 0.01, 10.0);
+  ObjectModel m("o0", 0);
+  m.addTransition(transition(0, T1, both, transformed(T1, both)), {}, {}, {}, {});
+  m.addStillState();
+  ASSERT_EQ(m.size(), both.size());
+  std::vector<bool> take(m.size());
+  for (size_t i = 0; i < m.size(); ++i) take[i] = m.points()[i].x() > 0.04f;  // patch b
+  ObjectModel other = m.splitOff(take, "o1");
+  EXPECT_EQ(other.id(), "o1");
+  EXPECT_EQ(m.size(), a.size());
+  EXPECT_EQ(other.size(), b.size());
+  EXPECT_LT(farthestFrom(m.points(), a), 1e-5);
+  EXPECT_LT(farthestFrom(other.points(), b), 1e-5);
+  EXPECT_EQ(other.firstState(), 0);
+  EXPECT_EQ(other.lastState(), 2);
+  for (int s = 0; s <= 2; ++s) EXPECT_LT(poseDistance(other.T_camera_obj(s), m.T_camera_obj(s)), 1e-15) << s;
+  ASSERT_EQ(other.transitions().size(), 1u);
+  EXPECT_EQ(m.transitions()[0].minus.size(), a.size()) << "each part keeps the change-set points nearer to it";
+  EXPECT_EQ(other.transitions()[0].minus.size(), b.size());
+  EXPECT_EQ(other.transitions()[0].plus.size(), b.size());
+  EXPECT_LT(farthestFrom(other.transitions()[0].minus, b), 1e-5);
+  // Inserting into a part after the split still deduplicates on its own voxels.
+  other.insert(2, transformed(T1, b), {}, {});
+  EXPECT_EQ(other.size(), b.size());
+  EXPECT_THROW(m.splitOff(std::vector<bool>(3, true), "o2"), std::invalid_argument);
+}
+
 TEST(ObjectModel, StillStatesAndTransitionsFromTheWrongStateThrow) {
   ObjectModel m("o0", 0);
   m.addStillState();

@@ -323,6 +323,53 @@ TEST(SceneTracker, APushThatMovesTwoKnownObjectsReportsTheSecondAndTracksItApart
   twoObjectsInOneStep(SensorSpec::Noise::kNone);
 }
 
+// Two touching boxes pushed together become one model; when a later push moves only one of them,
+// the part that stood still is split off into a model of its own, and both follow their truth.
+void touchingBoxesPartWays(SensorSpec::Noise noise) {
+  // Turned by 30 deg: fronts, sides and tops in view, so the pair's motion is well conditioned.
+  Scene scene = test::touchingBoxesScene({0.08, 0.08, 0.07}, 0.0, 0.05, 30.0 * kDeg);
+  scene.sensor.noise = noise;
+  World world(scene);
+  SceneTracker tracker(world.camera());
+  ASSERT_EQ(tracker.start(world.observe()).status, PlaneFitStatus::kOk);
+  world.push(0, 0.0, 0.04, 0.0);
+  world.push(1, 0.0, 0.04, 0.0);
+  const StepReport together = tracker.step(world.observe());
+  std::cout << "[ measured ] " << name(noise) << ", touching boxes pushed together: " << describe(together) << "\n";
+  ASSERT_EQ(together.outcome, StepOutcome::kMoved) << describe(together);
+  ASSERT_EQ(tracker.models().size(), 1u) << "two touching boxes moved together are one model";
+  world.push(1, 0.03, 0.03, 10.0);
+  const StepReport apart = tracker.step(world.observe());
+  std::cout << "[ measured ] " << name(noise) << ", touching boxes part ways: " << describe(apart) << ", split off '"
+            << apart.split_model << "', free space " << apart.free_space << "\n";
+  ASSERT_EQ(apart.outcome, StepOutcome::kMoved) << describe(apart);
+  EXPECT_EQ(apart.model, together.model);
+  EXPECT_EQ(apart.tracking.status, TrackingStatus::kOk) << describe(apart);
+  ASSERT_FALSE(apart.split_model.empty()) << "the box that stood still was not split off";
+  const ObjectModel* pushed = findModel(tracker, apart.model);
+  const ObjectModel* still = findModel(tracker, apart.split_model);
+  ASSERT_NE(pushed, nullptr);
+  ASSERT_NE(still, nullptr);
+  const Error e = poseError(modelMotion(*pushed, 1, 2), world.cameraMotion(1, 2, 1), world.centroidCamera(1, 1));
+  const Error e_still = poseError(modelMotion(*still, 1, 2), world.cameraMotion(1, 2, 0), world.centroidCamera(1, 0));
+  const double on_right = precision(tracker.projectedMask(*pushed, 2).mask, world.truthMask(2, 1));
+  const double on_left = precision(tracker.projectedMask(*still, 2).mask, world.truthMask(2, 0));
+  std::cout << "[ measured ] " << name(noise) << ", touching boxes: pushed part " << pushed->size() << " points, error " << e.mm
+            << " mm / " << e.deg << " deg, mask precision " << on_right << "; still part " << still->size() << " points, error "
+            << e_still.mm << " mm, mask precision " << on_left << "\n";
+  EXPECT_LE(e.mm, 3.0);
+  EXPECT_LE(e.deg, 1.0);
+  EXPECT_LE(e_still.mm, 1e-9) << "the split-off part stood still";
+  EXPECT_GE(on_right, 0.9);
+  EXPECT_GE(on_left, 0.9);
+  EXPECT_EQ(still->lastState(), 2);
+}
+
+TEST(SceneTracker, TouchingBoxesPushedTogetherThenApartBecomeTwoModels) { touchingBoxesPartWays(SensorSpec::Noise::kKinect); }
+TEST(SceneTracker, TouchingBoxesPushedTogetherThenApartBecomeTwoModelsNoiseFree) {
+  touchingBoxesPartWays(SensorSpec::Noise::kNone);
+}
+
 Observation blank(const PinholeCamera& camera, int state) {
   RgbdFrame f;
   f.depth = Image<float>(camera.K.width, camera.K.height, 0.0f);

@@ -79,6 +79,13 @@ class ObjectModel {
   size_t size() const { return points_.size(); }
   const std::vector<ModelTransition>& transitions() const { return transitions_; }
 
+  /// Two objects in one model (touching objects that moved together until a push moved one of
+  /// them): moves the points with take[i] (i over points()) into a new model `id` with this model's
+  /// first state, pose chain and movability; every transition's change-set points and every earlier
+  /// segment's points go to the part whose points are nearer (obj_0 frame; farther than
+  /// `max_distance` from both: dropped). Throws std::invalid_argument when take has the wrong size.
+  ObjectModel splitOff(const std::vector<bool>& take, std::string id, double max_distance = 0.02);
+
   /// false once a push aimed at it produced no change set (blocked, too heavy or fixed).
   bool movable = true;
 
@@ -102,6 +109,7 @@ class ObjectModel {
   std::vector<Segment> archived_;
   int segment_start_ = 0;
   void restart(int state);
+  void keepPoints(const std::vector<bool>& keep);  // the current points with keep[i], index rebuilt
 };
 
 }  // namespace tactex::perception

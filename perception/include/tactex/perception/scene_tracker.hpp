@@ -53,6 +53,10 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   double split_min_gain = 0.2;       // the other view's surface, and this much more than the one motion
   double model_support_margin = 0.004;  // m: change-set points this close to the plane are not added to the
                                        // model (the table at the object's foot: mixed pixels, noise); 0 off
+  bool split_parts = true;  // a known model whose change-set motion the view contradicts on part of it
+                            // only (two touching objects modelled as one until a push moved one of
+                            // them) is split: the part the view sees through where the motion puts
+                            // it, and finds where it stood, becomes a model of its own (see step)
   bool other_motions = true;  // a push that also moved another known model (at least min_moved_pixels of
                               // its projected mask turned farther: it left them) reports it, keeps its
                               // pixels out of the pushed model and registers it apart (see step)
@@ -89,7 +93,8 @@ struct StepReport {
     double free_space = -1.0;         // of the registration, when tracked
   };
   std::vector<OtherMotion> also_moved;
-  std::string split_model;            // two objects moved: the second's new model ("" none) ...
+  std::string split_model;            // two objects in one: the second's new model ("" none), split off by
+                                      // two motions (split_motions) or as the part that stood still (split_parts) ...
   TrackingResult split_tracking;      // ... and its motion
   std::array<double, 2> split_explained{{-1.0, -1.0}};  // tried: share of change-set points one / two motions explain
   double seconds_change_sets = 0.0, seconds_tracking = 0.0, seconds_model = 0.0, seconds_total = 0.0;
