@@ -10,7 +10,7 @@ WERROR ?= OFF
 CTEST_ARGS ?=
 export CCACHE_BASEDIR := $(CURDIR)
 
-FIGURE_EXPERIMENTS ?= table_plane segmentation push_accuracy model_quality parameters planners
+FIGURE_EXPERIMENTS ?= table_plane segmentation push_accuracy model_quality parameters planners noise_filter
 
 .PHONY: deps configure build demo test bench figures clean
 

@@ -10,6 +10,7 @@
 #include "rocks_job.hpp"
 #include "sweep_job.hpp"
 #include "refine_scans_job.hpp"
+#include "noise_test_job.hpp"
 #include "push_test_job.hpp"
 #include "perception_eval.hpp"
 #include "track_job.hpp"
@@ -224,6 +225,16 @@ int main(int argc, char** argv) {
   std::string push_test_data = std::getenv("TACTEX_DATA_DIR") ? std::getenv("TACTEX_DATA_DIR") : "";
   push_test_cmd->add_flag("--ycb", push_test_ycb, "Also push each YCB object alone (boxes, cans, the others) from the data folder");
   push_test_cmd->add_option("--data-dir", push_test_data, "Data folder with objects/ycb (default: $TACTEX_DATA_DIR)");
+
+  tactex::NoiseTestOptions noise_test;
+  std::string noise_test_scene, noise_test_config;
+  auto* noise_test_cmd = app.add_subcommand(
+      "noise-test", "The noisy-pixel filter on a still simulated scene: depth spread histogram, change-set false positives with and without it (thesis Fig. 5.13)");
+  noise_test_cmd->add_option("--scene", noise_test_scene, "Scene file (YAML; default: the embedded tabletop scene)");
+  noise_test_cmd->add_option("--out", noise_test.out, "Output folder (noise_test.json; replaced when complete)")->required();
+  noise_test_cmd->add_option("--config", noise_test_config, "Configuration (its filter and tracking.change_sets sections)");
+  noise_test_cmd->add_option("--frames", noise_test.frames, "Frames per state")->capture_default_str();
+  noise_test_cmd->add_option("--seed", noise_test.seed, "Seed of the sensor noise")->capture_default_str();
 
   tactex::ExploreOptions explore;
   std::uint64_t explore_seed = 0;
@@ -463,6 +474,21 @@ int main(int argc, char** argv) {
       std::cout << "plan " << plan.model << ": A* " << s.astar_status << " (" << s.astar_seconds * 1e3 << " ms), NLopt "
                 << s.nlopt_status << " (" << s.nlopt_seconds * 1e3 << " ms); " << s.actions << " push action(s)\n  wrote "
                 << plan.out << "/ (plan.json, plan.png)\n";
+    } else if (*noise_test_cmd) {
+      const tactex::Scene scene = noise_test_scene.empty()
+                                      ? tactex::parseScene(tactex::embeddedDefaultScene(), "tabletop.yaml (embedded)", ".")
+                                      : tactex::loadScene(noise_test_scene);
+      if (!noise_test_config.empty()) {
+        const tactex::experiments::ExploreSettings settings = tactex::experiments::loadExploreSettings(noise_test_config);
+        noise_test.filter = settings.filter;
+        noise_test.change_sets = settings.tracking.change_sets;
+      }
+      const tactex::NoiseTestSummary s = tactex::runNoiseTest(scene, noise_test);
+      std::cout << "noise-test: " << s.frames << " frames per state; " << s.share_above_eps * 100.0 << " % of " << s.measured
+                << " measured pixels spread more than " << s.eps_std << " m; change-set false positives between two still states: "
+                << s.filtered.minus + s.filtered.plus << " with the filter (" << s.filtered.rate() * 100.0 << " % of compared), "
+                << s.unfiltered.minus + s.unfiltered.plus << " without (" << s.unfiltered.rate() * 100.0 << " %); " << s.seconds
+                << " s\n  wrote " << noise_test.out << "/noise_test.json\n";
     } else if (*push_test_cmd) {
       const tactex::Scene scene = push_test_scene.empty()
                                       ? tactex::parseScene(tactex::embeddedDefaultScene(), "tabletop.yaml (embedded)", ".")

@@ -2,6 +2,7 @@
 
 #include "capture_job.hpp"
 #include "explore_job.hpp"
+#include "noise_test_job.hpp"
 #include "push_test_job.hpp"
 #include "rocks_job.hpp"
 
@@ -274,6 +275,13 @@ void runSweepTrial(const std::string& spec_path, const std::string& out, const s
     options.seed = in.settings.seed;
     options.planner = in.settings.planning.planner;
     runPushTest(in.scene, options);
+  } else if (spec.command == "noise-test") {  // the filter on the still scene: the configuration's filter and change sets
+    NoiseTestOptions options;
+    options.out = (tdir / "run").string();
+    options.seed = in.settings.seed;
+    options.filter = in.settings.filter;
+    options.change_sets = in.settings.tracking.change_sets;
+    runNoiseTest(in.scene, options);
   } else {
     ExploreOptions options;
     options.out = (tdir / "run").string();
@@ -438,10 +446,16 @@ SweepMergeSummary mergeSweep(const std::string& out) {
     base["status"] = status;
     if (record && record->contains("error")) base["error"] = (*record)["error"];
     if (record && record->contains("seconds")) base["trial_s"] = (*record)["seconds"];
-    // explore writes summary.json, push-test push_test.json (its pushes are the steps).
+    // explore writes summary.json, push-test push_test.json (its pushes are the steps), noise-test
+    // noise_test.json (its histogram's bins are the steps).
     const fs::path run_dir = dir / "trials" / id / "run";
     std::optional<json> run = status == "ok" ? readJsonFile(run_dir / "summary.json") : std::nullopt;
-    const std::optional<json> pushes = status == "ok" && !run ? readJsonFile(run_dir / "push_test.json") : std::nullopt;
+    std::optional<json> pushes = status == "ok" && !run ? readJsonFile(run_dir / "push_test.json") : std::nullopt;
+    if (const std::optional<json> noise = status == "ok" && !run && !pushes ? readJsonFile(run_dir / "noise_test.json") : std::nullopt) {
+      pushes = *noise;
+      (*pushes)["pushes"] = (*pushes)["histogram"];
+      pushes->erase("histogram");
+    }
     if (pushes) {
       ++summary.ok;
       json scalars = *pushes;
@@ -459,7 +473,7 @@ SweepMergeSummary mergeSweep(const std::string& out) {
       }
       continue;
     }
-    if (status == "ok" && !run) base["status"] = "failed", base["error"] = "no run/summary.json or run/push_test.json";
+    if (status == "ok" && !run) base["status"] = "failed", base["error"] = "no run/summary.json, push_test.json or noise_test.json";
     if (!run) {
       status == "missing" ? ++summary.missing : ++summary.failed;
       rows.push_back(base);
