@@ -77,7 +77,7 @@ tracking:
   split_min_explained: 0.7
   split_min_gain: 0.2
   split_motions: false
-  split_parts: true
+  split_parts: false
   support_margin: 0.008
 
 planner:

@@ -109,13 +109,15 @@ TEST(Explore, ACandidateOutOfReachIsListedAndNotPushed) {
 
 // One candidate, two objects: the boxes touch, the first push moves both (one model), a later push
 // moves one of them and the part that stood still is split off and explored as an object of its own
-// (tracking.split_parts). Seeds 0, 2 and 3 separate them on this scene, seed 1 does not
-// (notebooks_docs/explore.md); the test runs seed 0.
+// (tracking.split_parts, off by default: notebooks_docs/explore.md). Seeds 0-3 separate them on
+// this scene; the test runs seed 0.
 TEST(Explore, TwoTouchingBoxesBecomeTwoObjects) {
+  const fs::path config = fs::path(test::scratchFolder("explore_touching_config")) / "split.yaml";
+  test::writeText(config.string(), "tracking:\n  split_parts: true\n");
   const json s = explore("touching", R"(
   - {id: left, shape: {type: box, size: [0.08, 0.08, 0.07]}, pose: {x: -0.0346, y: 0.03, yaw_deg: 30}, mass: 0.3, color: [200, 60, 60]}
   - {id: right, shape: {type: box, size: [0.08, 0.08, 0.07]}, pose: {x: 0.0346, y: 0.07, yaw_deg: 30}, mass: 0.3, color: [60, 60, 200]}
-)", "--no-pictures --seed 0");
+)", "--no-pictures --seed 0 --config " + config.string());
   ASSERT_EQ(s.value("status", ""), "ok") << s.dump();
   bool split = false;
   for (const json& w : s["warnings"]) split = split || w.get<std::string>().find("showed two objects") != std::string::npos;

@@ -330,7 +330,9 @@ void touchingBoxesPartWays(SensorSpec::Noise noise) {
   Scene scene = test::touchingBoxesScene({0.08, 0.08, 0.07}, 0.0, 0.05, 30.0 * kDeg);
   scene.sensor.noise = noise;
   World world(scene);
-  SceneTracker tracker(world.camera());
+  SceneTrackerSettings settings;
+  settings.split_parts = true;  // off by default (notebooks_docs/explore.md)
+  SceneTracker tracker(world.camera(), settings);
   ASSERT_EQ(tracker.start(world.observe()).status, PlaneFitStatus::kOk);
   world.push(0, 0.0, 0.04, 0.0);
   world.push(1, 0.0, 0.04, 0.0);

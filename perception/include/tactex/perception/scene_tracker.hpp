@@ -53,10 +53,11 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   double split_min_gain = 0.2;       // the other view's surface, and this much more than the one motion
   double model_support_margin = 0.004;  // m: change-set points this close to the plane are not added to the
                                        // model (the table at the object's foot: mixed pixels, noise); 0 off
-  bool split_parts = true;  // a known model whose change-set motion the view contradicts on part of it
-                            // only (two touching objects modelled as one until a push moved one of
-                            // them) is split: the part the view sees through where the motion puts
-                            // it, and finds where it stood, becomes a model of its own (see step)
+  bool split_parts = false;  // a known model whose change-set motion the view contradicts on part of it
+                             // only (two touching objects modelled as one until a push moved one of
+                             // them) is split: the part the view sees through where the motion puts
+                             // it, and finds where it stood, becomes a model of its own (see step).
+                             // Off: it also split the potted meat can (one object) in scripted pushes
   bool other_motions = true;  // a push that also moved another known model (at least min_moved_pixels of
                               // its projected mask turned farther: it left them) reports it, keeps its
                               // pixels out of the pushed model and registers it apart (see step)
