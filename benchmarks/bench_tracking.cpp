@@ -4,7 +4,7 @@
 // a known planar motion: once as a first push (a new model), once as a second push of a known model
 // (change sets enlarged with the earlier view).
 //
-//   build/benchmarks/tactex_bench_tracking --benchmark_repetitions=5
+//   OMP_NUM_THREADS=1 build/benchmarks/tactex_bench_tracking --benchmark_repetitions=5
 
 #include <tactex/perception/scene_tracker.hpp>
 #include <tactex/sim/rgbd_sensor.hpp>
@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 namespace {
 
@@ -54,20 +55,26 @@ void pushStep(benchmark::State& bench, size_t last) {
   const States& s = states();
   size_t moved = 0, minus = 0;
   double change_ms = 0.0, tracking_ms = 0.0, model_ms = 0.0, projection_ms = 0.0;
+  // The tracker and the step's report live across iterations, so that freeing them (the previous
+  // iteration's) happens while the timer is paused: a push step does not destroy the tracker.
+  std::optional<perception::SceneTracker> tracker;
+  std::optional<perception::StepReport> last_report;
   for (auto _ : bench) {
     bench.PauseTiming();
-    perception::SceneTracker tracker(s.scene.camera);
-    tracker.start(s.views[0]);
-    for (size_t k = 1; k < last; ++k) tracker.step(s.views[k]);
+    tracker.reset();
+    last_report.reset();
+    tracker.emplace(s.scene.camera);
+    tracker->start(s.views[0]);
+    for (size_t k = 1; k < last; ++k) tracker->step(s.views[k]);
     perception::Observation next = s.views[last];
     bench.ResumeTiming();
-    const perception::StepReport report = tracker.step(std::move(next));
+    const perception::StepReport& report = last_report.emplace(tracker->step(std::move(next)));
     if (report.outcome == perception::StepOutcome::kMoved) {
       const perception::ObjectModel* model = nullptr;
-      for (const perception::ObjectModel& m : tracker.models())
+      for (const perception::ObjectModel& m : tracker->models())
         if (m.id() == report.model) model = &m;
       const auto t0 = std::chrono::steady_clock::now();
-      const perception::ProjectedMask mask = tracker.projectedMask(*model, static_cast<int>(last));
+      const perception::ProjectedMask mask = tracker->projectedMask(*model, static_cast<int>(last));
       projection_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       benchmark::DoNotOptimize(mask.pixels);
       change_ms += report.seconds_change_sets * 1e3;
