@@ -105,6 +105,11 @@ std::vector<std::uint32_t> keepIn(const std::vector<std::uint32_t>& pixels, cons
   return out;
 }
 
+/// Removes from `pixels` those set in `mask` (the complement of keepIn, in place).
+void eraseOn(std::vector<std::uint32_t>& pixels, const Image<std::uint8_t>& mask) {
+  pixels.erase(std::remove_if(pixels.begin(), pixels.end(), [&](std::uint32_t i) { return mask.data[i] != 0; }), pixels.end());
+}
+
 std::vector<std::uint32_t> unite(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b) {
   std::vector<std::uint32_t> out;
   out.reserve(a.size() + b.size());
@@ -364,8 +369,8 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   // 2b. Other known models the same push moved (shoved by the pushed object, or moving with it):
   // where such a model stood, at least min_moved_pixels of its mask turned farther (it left them; a
   // model the pushed one now only hides turns closer), and at most a fifth of its mask lies on the
-  // pushed model's. Its pixels (near its mask, off the pushed
-  // model's) leave this motion's change sets, and it is registered to the new view apart (2c).
+  // pushed model's. Its pixels (near its mask, off the pushed model's) leave this motion's change
+  // sets, and it is registered to the new view apart (2c).
   std::vector<size_t> others;
   std::vector<std::vector<std::uint32_t>> others_minus;
   // (Only beside a known model: when no model explained the changes, one of the models may be the
@@ -392,11 +397,8 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
       Image<std::uint8_t> theirs(P.width(), P.height(), 0);
       for (const size_t m : others)
         for (size_t i = 0; i < theirs.size(); ++i) theirs.data[i] |= near_masks[m].data[i] && !(mine && mine->data[i]);
-      const auto outside = [&](std::vector<std::uint32_t>& pixels) {
-        pixels.erase(std::remove_if(pixels.begin(), pixels.end(), [&](std::uint32_t i) { return theirs.data[i] != 0; }), pixels.end());
-      };
-      outside(c.minus);
-      outside(c.plus);
+      eraseOn(c.minus, theirs);
+      eraseOn(c.plus, theirs);
     }
   }
   ObjectModel& model = models_[static_cast<size_t>(moved)];
@@ -460,7 +462,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
         dilateMask(projectAt(other.pointsAt(n), others_found.back().registration.T_target_source * other.T_camera_obj(n), Q).mask, 2);
     for (const std::uint32_t i : all.plus)
       if (now.data[i]) others_plus[k].push_back(i);
-    plus.erase(std::remove_if(plus.begin(), plus.end(), [&](std::uint32_t i) { return now.data[i] != 0; }), plus.end());
+    eraseOn(plus, now);
   }
   report.minus = minus.size();
   report.plus = plus.size();
@@ -512,13 +514,13 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   // the motion tried is that of this transition's own change sets.
   std::optional<ObjectModel> parted;
   std::optional<TrackingResult> own;
+  const bool may_part = settings_.split_parts && !report.new_model && model.segmentStart() <= n;
   const bool seen_through = report.tracking.status == TrackingStatus::kInconsistent && report.free_space > settings_.max_free_space;
-  if (settings_.split_parts && !report.new_model && !seen_through && report.tracking.status != TrackingStatus::kOk &&
-      report.enlarged_with >= 0 && model.segmentStart() <= n) {
+  if (may_part && !seen_through && report.tracking.status != TrackingStatus::kOk && report.enlarged_with >= 0) {
     own = trackMotion(P, Q, c.minus, c.plus, Isometry3::Identity(), use_P, use_Q, settings_.tracking, support_normal);
     if (own->status != TrackingStatus::kOk) own.reset();
   }
-  if (settings_.split_parts && !report.new_model && (seen_through || own) && model.segmentStart() <= n) {
+  if (may_part && (seen_through || own)) {
     const Eigen::Isometry3f T_n = model.T_camera_obj(n).cast<float>();
     const Eigen::Isometry3f T = (own ? own->T_motion : report.tracking.T_motion).cast<float>();
     std::vector<Eigen::Vector3f> at_n, moved_points;
@@ -566,8 +568,8 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
         report.free_space = moving_free;
         // Enlarged change sets may hold where the parted object moved before: not this motion's.
         const Image<std::uint8_t> there = dilateMask(projectAt(parted->points(), parted->T_camera_obj(n), P).mask, 2);
-        minus.erase(std::remove_if(minus.begin(), minus.end(), [&](std::uint32_t i) { return there.data[i] != 0; }), minus.end());
-        plus.erase(std::remove_if(plus.begin(), plus.end(), [&](std::uint32_t i) { return there.data[i] != 0; }), plus.end());
+        eraseOn(minus, there);
+        eraseOn(plus, there);
       }
     }
   }
