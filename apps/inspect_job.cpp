@@ -10,10 +10,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -52,16 +54,31 @@ InspectSummary inspectCapture(const InspectOptions& options) {
   if (indices.empty()) throw InputError(options.capture, "no frames of state " + std::to_string(options.state));
   std::optional<Scene> scene;
   if (!options.scene.empty()) scene = loadScene(options.scene);
+  InspectInput in;
+  in.source = fs::absolute(options.capture).string();
+  in.state = options.state;
+  for (size_t i : indices) in.frames.push_back(loadFrame(capture, i));
+  in.camera = capture.camera();
+  in.T_world_camera = capture.T_world_camera;
+  for (const CaptureObject& o : capture.objects) in.true_ids[o.mask_value] = o.id;
+  return inspectFrames(in, options, scene ? &*scene : nullptr);
+}
 
-  std::vector<RgbdFrame> frames;
+InspectSummary inspectFrames(const InspectInput& in, const InspectOptions& options, const Scene* scene) {
+  if (options.out.empty()) throw InputError("inspect: an output folder is needed");
+  for (const std::string& p : {options.perception.noisy_pixels.validate(), options.perception.plane.validate(),
+                               options.perception.candidates.validate(), options.initial_push.validate()})
+    if (!p.empty()) throw InputError("inspect: " + p);
+  if (in.frames.empty()) throw InputError(in.source, "no frames to inspect");
+  const auto t0 = std::chrono::steady_clock::now();
   std::vector<const RgbdFrame*> pointers;
-  for (size_t i : indices) frames.push_back(loadFrame(capture, i));
-  for (const RgbdFrame& f : frames) pointers.push_back(&f);
-  const PinholeCamera camera = capture.camera();
-  const Isometry3 T_world_camera = capture.T_world_camera.value_or(Isometry3::Identity());
+  for (const RgbdFrame& f : in.frames) pointers.push_back(&f);
+  const std::vector<RgbdFrame>& frames = in.frames;
+  const PinholeCamera& camera = in.camera;
+  const Isometry3 T_world_camera = in.T_world_camera.value_or(Isometry3::Identity());
 
   const perception::ScenePerception seen = perception::perceiveScene(
-      pointers, camera, {}, capture.T_world_camera, scene ? &scene->robot : nullptr);
+      pointers, camera, options.perception, in.T_world_camera, scene ? &scene->robot : nullptr);
   const perception::DepthStatistics& stats = seen.statistics;
   const OrganizedCloud& cloud = seen.cloud;
   const perception::PlaneFitResult& plane = seen.plane;
@@ -71,8 +88,8 @@ InspectSummary inspectCapture(const InspectOptions& options) {
   // plane's own frame (z along its normal): a camera frame's x and y are not directions on the table.
   Isometry3 T_action_camera = T_world_camera;
   if (plane.status == perception::PlaneFitStatus::kOk) {
-    if (!capture.T_world_camera) T_action_camera = candidates.T_cloud_plane.inverse();
-    push = perception::initialPush(cloud, plane.plane, candidates, T_action_camera);
+    if (!in.T_world_camera) T_action_camera = candidates.T_cloud_plane.inverse();
+    push = perception::initialPush(cloud, plane.plane, candidates, T_action_camera, options.initial_push);
   }
 
   InspectSummary summary;
@@ -81,8 +98,8 @@ InspectSummary inspectCapture(const InspectOptions& options) {
   summary.candidates = candidates.candidates.size();
 
   json j;
-  j["capture"] = fs::absolute(options.capture).string();
-  j["state"] = options.state;
+  j["capture"] = in.source;
+  j["state"] = in.state;
   j["frames"] = frames.size();
   j["noisy_pixels"] = {{"status", perception::toString(stats.status)}, {"reliable", stats.reliable_count},
                        {"noisy", stats.noisy_count}, {"missing", stats.missing_count},
@@ -91,7 +108,7 @@ InspectSummary inspectCapture(const InspectOptions& options) {
                 {"d", plane.plane.d}, {"inliers", plane.inlier_count}, {"rms_m", plane.rms}};
 
   // Ground truth, where the capture has it: the true plane is world z = 0.
-  const bool has_truth = capture.T_world_camera.has_value();
+  const bool has_truth = in.T_world_camera.has_value();
   if (has_truth && plane.status == perception::PlaneFitStatus::kOk) {
     const Isometry3 T_camera_world = T_world_camera.inverse();
     const Eigen::Vector3d n_true = T_camera_world.linear() * Eigen::Vector3d::UnitZ();
@@ -107,9 +124,14 @@ InspectSummary inspectCapture(const InspectOptions& options) {
       j["plane"]["distance_error_at_table_corners_m"] = worst;
     }
   }
+  if (has_truth) {  // the exploration summary's names (schemas/summary.schema.json), for sweeps of either
+    const auto known = [](double v) { return v >= 0.0 ? json(v) : json(nullptr); };
+    j["table_plane"] = {{"status", summary.plane_status}, {"angle_error_deg", known(summary.plane_angle_error_deg)},
+                        {"distance_error_m", known(summary.plane_distance_error)}};
+  }
 
-  std::map<std::uint16_t, std::string> ids;
-  for (const CaptureObject& o : capture.objects) ids[o.mask_value] = o.id;
+  const std::map<std::uint16_t, std::string>& ids = in.true_ids;
+  j["candidate_count"] = candidates.candidates.size();
   j["candidates"] = json::array();
   for (const perception::Candidate& c : candidates.candidates) {
     json cj = {{"id", c.id}, {"points", c.pixels.size()}, {"centroid_camera", vec(c.centroid)},
@@ -120,20 +142,34 @@ InspectSummary inspectCapture(const InspectOptions& options) {
       std::map<std::uint16_t, size_t> votes;
       for (size_t i : c.pixels) ++votes[frames[0].instance.data[i]];
       const auto best = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) { return a.second < b.second; });
-      cj["match"] = {{"object", best->first == 0 ? "background" : ids[best->first]},
+      cj["match"] = {{"object", best->first == 0 || !ids.count(best->first) ? "background" : ids.at(best->first)},
                      {"overlap", static_cast<double>(best->second) / static_cast<double>(c.pixels.size())}};
     }
     j["candidates"].push_back(cj);
+  }
+  if (!frames[0].instance.empty()) {  // true objects no candidate lies on, and how much of each is in view
+    std::map<std::uint16_t, size_t> visible;
+    for (const std::uint16_t v : frames[0].instance.data)
+      if (v != 0) ++visible[v];
+    std::set<std::string> matched;
+    for (const json& c : j["candidates"]) matched.insert(c["match"]["object"].get<std::string>());
+    j["unmatched_true_objects"] = json::array();
+    for (const auto& [value, id] : ids)
+      if (!matched.count(id)) j["unmatched_true_objects"].push_back({{"id", id}, {"visible_pixels", visible[value]}});
+    j["true_objects_unmatched"] = j["unmatched_true_objects"].size();
   }
   j["initial_push"] = {{"status", summary.push_status}};
   if (push.status == perception::InitialPushStatus::kOk)
     j["initial_push"].update({{"candidate", push.candidate}, {"type", "translate"}, {"contact", vec(push.action.contact)},
                               {"direction", vec(push.action.direction)}, {"distance", push.action.distance},
-                              {"height", push.action.height}, {"frame", capture.T_world_camera ? "world" : "support_plane"}});
+                              {"height", push.action.height}, {"frame", in.T_world_camera ? "world" : "support_plane"}});
 
-  // Pictures.
+  j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();  // perception alone
+
   writeFolderAtomically(options.out, "inspect.json", "inspection", [&](const std::string& staging) {
     const fs::path dir(staging);
+    std::ofstream(dir / "inspect.json") << j.dump(2) << "\n";
+    if (!options.pictures) return;
     Image<Rgb8> noisy = base(frames[0]);
     for (size_t i = 0; i < noisy.size(); ++i)
       if (stats.samples.data[i] > 0 && !stats.reliable.data[i]) noisy.data[i] = Rgb8{255, 0, 0};
@@ -162,7 +198,6 @@ InspectSummary inspectCapture(const InspectOptions& options) {
       drawLine(picked, camera.project(T_camera_action * a), camera.project(T_camera_action * b), Rgb8{255, 0, 0}, 3, true);
     }
     writePngRgb(picked, (dir / "candidates.png").string());
-    std::ofstream(dir / "inspect.json") << j.dump(2) << "\n";
   });
   return summary;
 }

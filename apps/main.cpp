@@ -165,6 +165,9 @@ int main(int argc, char** argv) {
   inspect_cmd->add_option("--out", inspect.out, "Output folder (replaced when complete)")->required();
   inspect_cmd->add_option("--state", inspect.state, "Scene state to inspect")->capture_default_str();
   inspect_cmd->add_option("--scene", inspect.scene, "Scene file: robot reach and the true table, for scoring");
+  std::string inspect_config;
+  inspect_cmd->add_option("--config", inspect_config, "Configuration (its filter and perception sections, and seed)");
+  inspect_cmd->add_flag("!--no-pictures", inspect.pictures, "Write only inspect.json");
 
   tactex::PerceptionEvalOptions eval;
   auto* eval_cmd = app.add_subcommand(
@@ -528,6 +531,11 @@ int main(int argc, char** argv) {
                 << " s, refinement " << r.seconds_refinement << " s, total " << s.seconds_total << " s; wrote " << refine_scans.out
                 << "/ (summary.json, merged.ply)\n";
     } else if (*inspect_cmd) {
+      if (!inspect_config.empty()) {
+        const tactex::experiments::ExploreSettings settings = tactex::experiments::loadExploreSettings(inspect_config);
+        inspect.perception = settings.scenePerceptionSettings();
+        inspect.initial_push = settings.perception.initial_push;
+      }
       const tactex::InspectSummary s = tactex::inspectCapture(inspect);
       std::cout << "plane: " << s.plane_status << ", " << s.candidates << " candidate(s), initial push: " << s.push_status;
       if (s.plane_angle_error_deg >= 0) std::cout << "; plane error " << s.plane_angle_error_deg << " deg";

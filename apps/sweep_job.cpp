@@ -2,6 +2,7 @@
 
 #include "capture_job.hpp"
 #include "explore_job.hpp"
+#include "inspect_job.hpp"
 #include "noise_test_job.hpp"
 #include "push_test_job.hpp"
 #include "rocks_job.hpp"
@@ -9,6 +10,7 @@
 #include <tactex/experiments/sweep.hpp>
 #include <tactex/models/error.hpp>
 #include <tactex/models/image_io.hpp>
+#include <tactex/sim/simulated_robot.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -282,6 +284,22 @@ void runSweepTrial(const std::string& spec_path, const std::string& out, const s
     options.filter = in.settings.filter;
     options.change_sets = in.settings.tracking.change_sets;
     runNoiseTest(in.scene, options);
+  } else if (spec.command == "inspect") {  // scene perception on the first state, as the explorer senses it
+    sim::SimulatedRobotSettings robot_settings;
+    robot_settings.sensor.seed = in.settings.seed;
+    sim::SimulatedRobot robot(in.scene, robot_settings);
+    InspectInput input;
+    input.source = "simulated sensor";
+    input.frames = robot.sense(in.settings.explore.frames);
+    input.camera = robot.camera();
+    input.T_world_camera = in.scene.camera.T_world_camera;
+    for (const SceneObject& o : in.scene.objects) input.true_ids[o.mask_value] = o.id;
+    InspectOptions options;
+    options.out = (tdir / "run").string();
+    options.pictures = false;
+    options.perception = in.settings.scenePerceptionSettings();
+    options.initial_push = in.settings.perception.initial_push;
+    inspectFrames(input, options, &in.scene);
   } else {
     ExploreOptions options;
     options.out = (tdir / "run").string();
@@ -447,7 +465,7 @@ SweepMergeSummary mergeSweep(const std::string& out) {
     if (record && record->contains("error")) base["error"] = (*record)["error"];
     if (record && record->contains("seconds")) base["trial_s"] = (*record)["seconds"];
     // explore writes summary.json, push-test push_test.json (its pushes are the steps), noise-test
-    // noise_test.json (its histogram's bins are the steps).
+    // noise_test.json (its histogram's bins are the steps), inspect inspect.json.
     const fs::path run_dir = dir / "trials" / id / "run";
     std::optional<json> run = status == "ok" ? readJsonFile(run_dir / "summary.json") : std::nullopt;
     std::optional<json> pushes = status == "ok" && !run ? readJsonFile(run_dir / "push_test.json") : std::nullopt;
@@ -473,7 +491,25 @@ SweepMergeSummary mergeSweep(const std::string& out) {
       }
       continue;
     }
-    if (status == "ok" && !run) base["status"] = "failed", base["error"] = "no run/summary.json, push_test.json or noise_test.json";
+    // inspect writes inspect.json: its scalars (table_plane, noisy_pixels, plane) on every row, one
+    // row per candidate (objects.*, objects.true_id the true object it overlaps most).
+    if (const std::optional<json> seen = status == "ok" && !run ? readJsonFile(run_dir / "inspect.json") : std::nullopt) {
+      ++summary.ok;
+      json scalars = *seen;
+      scalars.erase("candidates");
+      std::map<std::string, json> run_row = base;
+      flatten(scalars, "", run_row);
+      if ((*seen)["candidates"].empty()) rows.push_back(run_row);
+      for (const json& c : (*seen)["candidates"]) {
+        std::map<std::string, json> row = run_row;
+        flatten(c, "objects.", row);
+        if (c.contains("match")) row["objects.true_id"] = c["match"]["object"];
+        rows.push_back(row);
+      }
+      continue;
+    }
+    if (status == "ok" && !run)
+      base["status"] = "failed", base["error"] = "no run/summary.json, push_test.json, noise_test.json or inspect.json";
     if (!run) {
       status == "missing" ? ++summary.missing : ++summary.failed;
       rows.push_back(base);

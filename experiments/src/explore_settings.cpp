@@ -49,6 +49,11 @@ perception::SceneTrackerSettings ExploreSettings::trackerSettings() const {
   return t;
 }
 
+perception::ScenePerceptionSettings ExploreSettings::scenePerceptionSettings() const {
+  const perception::SceneTrackerSettings t = trackerSettings();
+  return {t.observation.noisy_pixels, t.plane, t.candidates};
+}
+
 std::string ExploreSettings::validate() const {
   const auto in = [](const char* section, const std::string& p) { return p.empty() ? p : std::string(section) + "." + p; };
   if (std::string p = in("filter", filter.validate()); !p.empty()) return p;

@@ -194,8 +194,9 @@ SweepSpec parseSweep(const std::string& yaml_text, const std::string& name, cons
       fail(name, v, key, "unknown key (base, parameters, mode, repetitions, seed)");
     }
   }
-  if (spec.command != "explore" && spec.command != "push-test" && spec.command != "noise-test" && spec.command != "rocks")
-    throw InputError(name, "base.command: '" + spec.command + "' cannot be swept yet (explore, push-test, noise-test, rocks)");
+  if (spec.command != "explore" && spec.command != "push-test" && spec.command != "noise-test" && spec.command != "inspect" &&
+      spec.command != "rocks")
+    throw InputError(name, "base.command: '" + spec.command + "' cannot be swept (explore, push-test, noise-test, inspect, rocks)");
   if (spec.command == "rocks") {  // a terrain scene and its seed: no configuration, no table-top generator
     if (spec.scene.empty()) throw InputError(name, "base.scene: rocks needs a terrain scene (tactex-scene/2)");
     if (!spec.config.empty() || !spec.generator.empty())

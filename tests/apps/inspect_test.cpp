@@ -44,6 +44,35 @@ TEST(Inspect, SimulatedCaptureScoresAgainstTheTruth) {
     EXPECT_TRUE(fs::is_regular_file(dir / "inspect" / picture)) << picture;
 }
 
+// The explorer's first state, inspected from its own capture with its configuration, gives the same
+// support plane and the same initial push: inspect is the exploration's scene perception, not a copy.
+TEST(Inspect, AgreesWithTheExplorerOnItsOwnCapture) {
+  const fs::path dir = test::scratchFolder("inspect_explore");
+  const std::string scene = test::sourcePath("tests/fixtures/scenes/good/one_box.yaml");
+  const std::string config = (dir / "config.yaml").string();
+  test::writeText(config, "seed: 4\nexplore: {max_pushes: 1}\nperception: {initial_push: {distance: 0.04}}\n");
+  ASSERT_EQ(tactex("explore --scene " + scene + " --out " + (dir / "run").string() + " --config " + config + " --no-pictures").exit_code, 0);
+  const CommandResult run = tactex("inspect " + (dir / "run" / "capture").string() + " --out " + (dir / "inspect").string() +
+                                   " --scene " + scene + " --config " + config + " --no-pictures");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_FALSE(fs::exists(dir / "inspect" / "plane.png"));
+  std::ifstream summary_in(dir / "run" / "summary.json"), inspect_in(dir / "inspect" / "inspect.json"),
+      trace_in(dir / "run" / "trace.jsonl");
+  const nlohmann::json summary = nlohmann::json::parse(summary_in), seen = nlohmann::json::parse(inspect_in);
+  std::string first_step;
+  std::getline(trace_in, first_step);
+  const nlohmann::json step = nlohmann::json::parse(first_step);
+  for (const char* key : {"angle_error_deg", "distance_error_m"})
+    EXPECT_NEAR(seen["table_plane"][key].get<double>(), summary["table_plane"][key].get<double>(), 1e-6) << key;
+  ASSERT_EQ(step["kind"], "initial");
+  ASSERT_EQ(seen["initial_push"]["status"], "ok");
+  EXPECT_DOUBLE_EQ(seen["initial_push"]["distance"].get<double>(), 0.04);  // the configuration's, not the default
+  for (const char* key : {"contact", "direction"})
+    for (int k = 0; k < 2; ++k)
+      EXPECT_NEAR(seen["initial_push"][key][k].get<double>(), step["action"][key][k].get<double>(), 1e-6) << key;
+  EXPECT_DOUBLE_EQ(seen["initial_push"]["height"].get<double>(), step["action"]["height"].get<double>());
+}
+
 TEST(Inspect, AMissingCaptureIsOneLineAndWritesNothing) {
   const fs::path dir = test::scratchFolder("inspect_bad");
   const CommandResult run = tactex("inspect " + (dir / "nope").string() + " --out " + (dir / "out").string());

@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -84,6 +85,36 @@ TEST(Sweep, ARockSweepRunsTheRockPerceptionAndMergesItsScores) {
     EXPECT_FALSE(row.at("contour_iou_median").empty());
   }
   EXPECT_NE(results.rows[0].at("seed"), results.rows[1].at("seed"));  // two terrains
+}
+
+TEST(Sweep, AnInspectSweepGivesThePlaneAndOneRowPerCandidate) {
+  const fs::path dir = test::scratchFolder("sweep_inspect");
+  const fs::path spec = dir / "inspect.yaml";
+  test::writeText(spec.string(), "base: {scene: " + test::sourcePath("configs/scenes/tabletop.yaml") +
+                                     ", generator: {objects_from: [procedural]}, command: inspect}\n"
+                                     "parameters: {generator.num_objects: [0, 3]}\nseed: 2\n");
+  ASSERT_EQ(tactex("sweep run " + spec.string() + " --out " + (dir / "out").string() + " --jobs 2").exit_code, 0);
+  ASSERT_EQ(tactex("sweep merge " + (dir / "out").string()).exit_code, 0);
+  const test::CsvTable results = test::readCsvTable(dir / "out" / "results.csv");
+  ASSERT_EQ(results.rows.size(), 4u);  // the empty table's one row, then one per candidate
+  std::set<std::string> found;
+  for (const auto& row : results.rows) {
+    EXPECT_EQ(row.at("status"), "ok");
+    EXPECT_EQ(row.at("table_plane.status"), "ok");
+    EXPECT_LT(std::stod(row.at("table_plane.angle_error_deg")), 0.2);
+    EXPECT_LT(std::stod(row.at("table_plane.distance_error_m")), 0.002);
+    EXPECT_EQ(row.at("candidate_count"), row.at("generator.num_objects"));
+    EXPECT_EQ(row.at("true_objects_unmatched"), "0");
+    if (row.at("generator.num_objects") == "0") {
+      EXPECT_EQ(row.at("objects.id"), "");
+      continue;
+    }
+    EXPECT_GT(std::stod(row.at("objects.match.overlap")), 0.8);
+    EXPECT_NE(row.at("objects.true_id"), "background");
+    found.insert(row.at("objects.true_id"));
+  }
+  EXPECT_EQ(found.size(), 3u) << "each generated object is one candidate";
+  EXPECT_TRUE(test::readCsvTable(dir / "out" / "steps.csv").rows.empty());
 }
 
 TEST(Sweep, ATimedOutTrialIsRecordedAndTheSweepGoesOn) {

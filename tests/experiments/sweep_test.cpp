@@ -82,7 +82,7 @@ TEST(Sweep, BadSweepsAreOneLineErrors) {
   EXPECT_NE(errorOf("parameters: {config.planner.xi1: []}\n").find("expected a non-empty list"), std::string::npos);
   EXPECT_NE(errorOf("parameters: {planner.xi1: [1]}\n").find("must start with config., scene. or generator."), std::string::npos);
   EXPECT_NE(errorOf("parameters: {generator.num_objects: [1]}\n").find("the sweep has no base.generator"), std::string::npos);
-  EXPECT_NE(errorOf("base: {command: inspect}\n").find("cannot be swept yet (explore, push-test, noise-test, rocks)"), std::string::npos);
+  EXPECT_NE(errorOf("base: {command: simulate}\n").find("cannot be swept (explore, push-test, noise-test, inspect, rocks)"), std::string::npos);
   EXPECT_NE(errorOf("base: {command: push-test, pushes: 0}\n").find("base.pushes: expected an integer >= 1"), std::string::npos);
   EXPECT_EQ(parseSweep("base: {command: push-test, pushes: 4}\n", "s.yaml", ".").pushes, 4);
   EXPECT_NE(errorOf("repetitions: 0\n").find("repetitions: expected an integer >= 1"), std::string::npos);

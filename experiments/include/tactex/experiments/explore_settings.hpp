@@ -10,6 +10,7 @@
 //   refine:     multi-view refinement of each object's poses when it is done (perception::ModelRefinementSettings)
 
 #include <tactex/perception/initial_push.hpp>
+#include <tactex/perception/scene_perception.hpp>
 #include <tactex/perception/scene_tracker.hpp>
 #include <tactex/planning/footprint.hpp>
 #include <tactex/planning/potential.hpp>
@@ -83,6 +84,8 @@ struct ExploreSettings {
 
   /// The tracker's settings with the filter and perception sections fanned out into it.
   perception::SceneTrackerSettings trackerSettings() const;
+  /// Scene perception alone (filter, support plane with the seed, candidates): what `inspect` runs.
+  perception::ScenePerceptionSettings scenePerceptionSettings() const;
   std::string validate() const;  // "" when usable, else "section.key: problem"
 };
 

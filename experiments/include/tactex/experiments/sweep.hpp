@@ -8,7 +8,8 @@
 //     generator: {num_objects: 4, objects_from: [procedural, ycb]}   # optional: random objects on
 //                                       # the scene's table (models/scene_generator.hpp), seeded per trial
 //     config: ../explore/default.yaml   # left out: the built-in defaults
-//     command: explore                  # or push-test (with base.pushes: N per object)
+//     command: explore                  # or push-test (with base.pushes: N per object), noise-test,
+//                                       # inspect (scene perception of the first state), rocks
 //   parameters:                         # dotted keys; the first word says which file they change
 //     config.planner.theta_star_deg: [15, 30, 45]
 //     scene.sensor.noise: [none, kinect]
@@ -39,8 +40,10 @@ struct SweepSpec {
   std::string source;          // the sweep file (for messages)
   std::string scene;           // absolute path; "" = the embedded default scene
   std::string config;          // absolute path; "" = the built-in defaults
-  std::string command = "explore";  // or push-test (planning and execution with oracle models), or rocks
-                                    // (a terrain scene's rock perception, notebooks_docs/rocks.md)
+  std::string command = "explore";  // or push-test (planning and execution with oracle models), noise-test
+                                    // (the noisy-pixel filter on a still scene), inspect (scene perception of
+                                    // the first state: plane, candidates, initial push), or rocks (a terrain
+                                    // scene's rock perception, notebooks_docs/rocks.md)
   int pushes = 3;              // push-test: planned pushes per movable object (base.pushes)
   std::string model = "superquadric";  // rocks: superquadric or surface (base.model)
   std::string generator;       // base.generator as YAML ("" none): keys of SceneGeneratorSettings,
@@ -84,7 +87,7 @@ struct TrialContext {
 /// Throws InputError naming the sweep, the trial and the problem when a value does not fit
 /// (unknown key, wrong type: the strict scene, configuration and generator readers decide).
 struct TrialInputs {
-  Scene scene;              // explore, push-test
+  Scene scene;              // explore, push-test, noise-test, inspect
   std::string scene_name;
   ExploreSettings settings;
   std::string terrain_yaml;  // rocks: the terrain scene with the trial's values, checked by the
