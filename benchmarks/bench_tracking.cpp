@@ -4,17 +4,28 @@
 // a known planar motion: once as a first push (a new model), once as a second push of a known model
 // (change sets enlarged with the earlier view).
 //
-//   OMP_NUM_THREADS=1 build/benchmarks/tactex_bench_tracking --benchmark_repetitions=5
+//   OMP_NUM_THREADS=1 build/benchmarks/tactex_bench_tracking --benchmark_repetitions=5 [--glibc-default-memory]
+//
+// The benchmark keeps freed heap memory mapped (glibc: no trimming, blocks up to 32 MiB from the
+// heap). Each iteration rebuilds the tracker, and with glibc's default policy the heap freed with
+// the last one goes back to the kernel, so the timed step would take a page fault per 4 KiB of every
+// image it allocates. In `tactex` the tracker lives through the run and its steps reuse the heap:
+// `tactex eval-tracking` measured the same in-run step median (11.0 ms) with either policy. So the
+// kept policy times what the tool runs; --glibc-default-memory times the cold step.
 
 #include <tactex/perception/scene_tracker.hpp>
 #include <tactex/sim/rgbd_sensor.hpp>
 #include <tactex_test/fixtures.hpp>
 
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
+#include <iostream>
 #include <optional>
+#include <vector>
 
 namespace {
 
@@ -93,6 +104,13 @@ void pushStep(benchmark::State& bench, size_t last) {
   bench.counters["projection_ms"] = benchmark::Counter(projection_ms, benchmark::Counter::kAvgIterations);
 }
 
+/// Freed heap memory stays mapped in the process (see the header); false if glibc refused.
+bool keepFreedMemory() {
+  // 32 MiB is glibc's largest mmap threshold on 64-bit systems; setting either value also turns off
+  // glibc's own adjustment of both as blocks are freed.
+  return mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024) == 1 && mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024) == 1;
+}
+
 void BM_PushStepFirstPush(benchmark::State& bench) { pushStep(bench, 1); }
 void BM_PushStepSecondPush(benchmark::State& bench) { pushStep(bench, 2); }
 
@@ -104,4 +122,22 @@ BENCHMARK(BM_PushStepFirstPush)->Unit(benchmark::kMillisecond)->ComputeStatistic
 BENCHMARK(BM_PushStepSecondPush)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", [](const std::vector<double>& v) {
   return *std::min_element(v.begin(), v.end());
 });
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  bool keep = true;
+  std::vector<char*> args;
+  for (int k = 0; k < argc; ++k) {
+    if (std::strcmp(argv[k], "--glibc-default-memory") == 0) keep = false;
+    else args.push_back(argv[k]);
+  }
+  if (keep && !keepFreedMemory()) {
+    std::cerr << "tactex_bench_tracking: glibc refused to keep freed memory (mallopt)\n";
+    return 1;
+  }
+  benchmark::AddCustomContext("freed_memory", keep ? "kept (a warm heap, as in a tactex run)" : "glibc default (a cold step)");
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

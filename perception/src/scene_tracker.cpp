@@ -56,17 +56,31 @@ struct Component {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
 };
 
-std::vector<Component> components(const Image<std::uint8_t>& mask, const std::vector<const OrganizedCloud*>& clouds,
-                                  const std::vector<const Image<std::uint8_t>*>& owners) {
-  const int W = mask.width, H = mask.height;
-  std::vector<std::uint8_t> seen(mask.size(), 0);
+// Per-pixel flags of the change-set workspace (SceneTracker::change_flags_).
+constexpr std::uint8_t kInMinus = 1, kInPlus = 2, kSeen = 4, kKept = 8;
+
+/// The connected regions (8-neighbours) of the changed pixels minus u plus (each sorted, as change
+/// sets are), largest first, ties in pixel order; each with the 3D centroid of its points (a C- pixel's
+/// from P, a C+ pixel's from Q). Only the changed pixels and their neighbours are visited: `flags` (one
+/// per pixel) is all zero on entry and holds kInMinus / kInPlus / kSeen on the changed pixels on return.
+std::vector<Component> changeComponents(const std::vector<std::uint32_t>& minus, const std::vector<std::uint32_t>& plus,
+                                        const OrganizedCloud& P, const OrganizedCloud& Q, int W, int H,
+                                        std::vector<std::uint8_t>& flags) {
+  for (const std::uint32_t i : minus) flags[i] |= kInMinus;
+  for (const std::uint32_t i : plus) flags[i] |= kInPlus;
   std::vector<Component> out;
   std::vector<std::uint32_t> stack;
-  for (size_t start = 0; start < mask.size(); ++start) {
-    if (!mask.data[start] || seen[start]) continue;
+  // Starts in increasing pixel order (a merge of the two sorted sets): the regions come out in the
+  // order a scan of the whole image would find them.
+  auto m = minus.begin(), p = plus.begin();
+  while (m != minus.end() || p != plus.end()) {
+    const std::uint32_t start = p == plus.end() || (m != minus.end() && *m <= *p) ? *m : *p;
+    if (m != minus.end() && *m == start) ++m;
+    if (p != plus.end() && *p == start) ++p;
+    if (flags[start] & kSeen) continue;
     Component c;
-    stack.assign(1, static_cast<std::uint32_t>(start));
-    seen[start] = 1;
+    stack.assign(1, start);
+    flags[start] |= kSeen;
     while (!stack.empty()) {
       const std::uint32_t i = stack.back();
       stack.pop_back();
@@ -76,32 +90,26 @@ std::vector<Component> components(const Image<std::uint8_t>& mask, const std::ve
         for (int du = -1; du <= 1; ++du) {
           const int uu = u + du, vv = v + dv;
           if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
-          const size_t j = static_cast<size_t>(vv) * W + uu;
-          if (mask.data[j] && !seen[j]) {
-            seen[j] = 1;
+          const size_t j = static_cast<size_t>(vv) * static_cast<size_t>(W) + static_cast<size_t>(uu);
+          if ((flags[j] & (kInMinus | kInPlus)) && !(flags[j] & kSeen)) {
+            flags[j] |= kSeen;
             stack.push_back(static_cast<std::uint32_t>(j));
           }
         }
     }
     size_t n = 0;  // the 3D centroid from the view each pixel's change came from
-    for (const std::uint32_t i : c.pixels)
-      for (size_t k = 0; k < clouds.size(); ++k)
-        if (owners[k]->data[i] && clouds[k]->points[i].allFinite()) {
-          c.centroid += clouds[k]->points[i].cast<double>();
-          ++n;
-          break;
-        }
+    for (const std::uint32_t i : c.pixels) {
+      const Eigen::Vector3f* point = nullptr;
+      if ((flags[i] & kInMinus) && P.points[i].allFinite()) point = &P.points[i];
+      else if ((flags[i] & kInPlus) && Q.points[i].allFinite()) point = &Q.points[i];
+      if (!point) continue;
+      c.centroid += point->cast<double>();
+      ++n;
+    }
     if (n > 0) c.centroid /= static_cast<double>(n);
     out.push_back(std::move(c));
   }
   std::stable_sort(out.begin(), out.end(), [](const Component& a, const Component& b) { return a.pixels.size() > b.pixels.size(); });
-  return out;
-}
-
-std::vector<std::uint32_t> keepIn(const std::vector<std::uint32_t>& pixels, const Image<std::uint8_t>& keep) {
-  std::vector<std::uint32_t> out;
-  for (const std::uint32_t i : pixels)
-    if (keep.data[i]) out.push_back(i);
   return out;
 }
 
@@ -269,16 +277,16 @@ Image<std::uint8_t> SceneTracker::partialMask(const ObjectModel& model, int stat
 /// one (or the one on the object's old mask), within max_motion of it. Changes farther away are
 /// other objects' flicker, not this motion.
 void SceneTracker::keepObjectChanges(ChangeSets& c, const Observation& P, const Observation& Q,
-                                     const Image<std::uint8_t>* old_mask) const {
+                                     const Image<std::uint8_t>* old_mask) {
   const int W = P.width(), H = P.height();
-  const Image<std::uint8_t> minus = pixelMask(W, H, c.minus), plus = pixelMask(W, H, c.plus);
-  Image<std::uint8_t> any(W, H, 0);
-  for (size_t i = 0; i < any.size(); ++i) any.data[i] = minus.data[i] | plus.data[i];
-  std::vector<Component> parts = components(any, {&P.cloud, &Q.cloud}, {&minus, &plus});
+  for (const std::vector<std::uint32_t>* set : {&c.minus, &c.plus})
+    if (!set->empty() && *std::max_element(set->begin(), set->end()) >= static_cast<std::uint32_t>(P.cloud.points.size()))
+      throw std::invalid_argument("keepObjectChanges: pixel index outside the image");
+  change_flags_.resize(P.cloud.points.size(), 0);  // all zero between calls
+  std::vector<Component> parts = changeComponents(c.minus, c.plus, P.cloud, Q.cloud, W, H, change_flags_);
   parts.erase(std::remove_if(parts.begin(), parts.end(),
                              [&](const Component& p) { return p.pixels.size() < static_cast<size_t>(settings_.min_component_pixels); }),
               parts.end());
-  Image<std::uint8_t> keep(W, H, 0);
   if (!parts.empty()) {
     size_t seed = 0;
     if (old_mask) {  // the region most on the object's old mask
@@ -291,10 +299,19 @@ void SceneTracker::keepObjectChanges(ChangeSets& c, const Observation& P, const 
     }
     for (const Component& p : parts)
       if ((p.centroid - parts[seed].centroid).norm() <= settings_.max_motion)
-        for (const std::uint32_t i : p.pixels) keep.data[i] = 1;
+        for (const std::uint32_t i : p.pixels) change_flags_[i] |= kKept;
   }
-  c.minus = keepIn(c.minus, keep);
-  c.plus = keepIn(c.plus, keep);
+  const auto kept = [&](const std::vector<std::uint32_t>& set) {
+    std::vector<std::uint32_t> out;
+    for (const std::uint32_t i : set)
+      if (change_flags_[i] & kKept) out.push_back(i);
+    return out;
+  };
+  std::vector<std::uint32_t> minus = kept(c.minus), plus = kept(c.plus);  // (a pixel may be in both)
+  for (const std::vector<std::uint32_t>* set : {&c.minus, &c.plus})
+    for (const std::uint32_t i : *set) change_flags_[i] = 0;  // the workspace back to all zero
+  c.minus = std::move(minus);
+  c.plus = std::move(plus);
 }
 
 StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vector3d>& pushed_camera) {

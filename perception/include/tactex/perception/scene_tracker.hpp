@@ -137,8 +137,9 @@ class SceneTracker {
 
  private:
   std::vector<std::uint8_t> foregroundOf(const Observation& view) const;
-  void keepObjectChanges(ChangeSets& c, const Observation& P, const Observation& Q,
-                         const Image<std::uint8_t>* old_mask) const;
+  /// Keeps the change-set pixels that belong to one object (the changed regions around the largest
+  /// one, or the one most on `old_mask`, within max_motion of it). Uses change_flags_ as workspace.
+  void keepObjectChanges(ChangeSets& c, const Observation& P, const Observation& Q, const Image<std::uint8_t>* old_mask);
   void markNotMovable(const Eigen::Vector3d& pushed_camera, int state, StepReport& report);
   /// Points (object frame) projected at T_camera_obj into `view`, occlusion-tested against its depth.
   ProjectedMask projectAt(const std::vector<Eigen::Vector3f>& points_obj, const Isometry3& T_camera_obj,
@@ -160,6 +161,9 @@ class SceneTracker {
   std::vector<ObjectModel> models_;
   std::vector<int> moved_model_;  // per transition: index of the model that moved, -1 none, -2 several
   int next_id_ = 0;
+  // Per pixel, zero between calls: keepObjectChanges' workspace, kept so that a step touches only the
+  // changed pixels instead of clearing (and first touching) whole-image masks.
+  std::vector<std::uint8_t> change_flags_;
 };
 
 }  // namespace tactex::perception
