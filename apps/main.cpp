@@ -527,6 +527,11 @@ int main(int argc, char** argv) {
                     << sc.refined_rot_deg << " deg / " << sc.refined_trans_m * 1e3 << " mm";
         std::cout << "\n";
       }
+      if (s.consistency.computed)
+        std::cout << "  pair residuals over the overlap graph (point-to-plane RMS): sequential " << s.consistency.sequential_rmse * 1e3
+                  << " mm, refined " << s.consistency.refined_rmse * 1e3 << " mm, bun.conf's poses " << s.consistency.reference_rmse * 1e3
+                  << " mm (" << s.consistency.sequential_correspondences << ", " << s.consistency.refined_correspondences << ", "
+                  << s.consistency.reference_correspondences << " correspondences)\n";
       std::cout << "  features " << r.seconds_features << " s, coarse " << r.seconds_coarse << " s, ICP " << r.seconds_icp
                 << " s, refinement " << r.seconds_refinement << " s, total " << s.seconds_total << " s; wrote " << refine_scans.out
                 << "/ (summary.json, merged.ply)\n";

@@ -87,6 +87,32 @@ RefineScansSummary refineScans(const RefineScansOptions& options) {
     summary.scans.push_back(s);
   }
 
+  // The three pose sets' agreement over the overlap graph (scoring only: it reads bun.conf's poses).
+  const bool all_scored = std::all_of(summary.scans.begin(), summary.scans.end(), [](const ScanScore& s) { return s.scored; });
+  PoseConsistency& consistency = summary.consistency;
+  if (all_scored && files.size() >= 2) {
+    std::vector<solvers::RefinementView> views;
+    std::vector<Isometry3> reference;
+    for (size_t k = 0; k < files.size(); ++k) {
+      views.push_back({r.points[k], r.normals[k]});
+      reference.push_back(truth[0]->inverse() * *truth[k]);
+    }
+    std::vector<std::pair<int, int>> graph;
+    for (const perception::ScanEdge& e : r.edges)
+      if (e.accepted) graph.emplace_back(e.i, e.j);
+    const auto measure = [&](const std::vector<Isometry3>& poses, std::vector<solvers::PairReport>& pairs, double& rmse,
+                             size_t& correspondences) {
+      pairs = solvers::pairResiduals(views, poses, options.registration.refinement, &graph);
+      rmse = solvers::pooledRmse(pairs);
+      correspondences = 0;
+      for (const solvers::PairReport& p : pairs) correspondences += p.correspondences;
+    };
+    measure(r.T_first_scan_sequential, consistency.sequential, consistency.sequential_rmse, consistency.sequential_correspondences);
+    measure(r.T_first_scan_refined, consistency.refined, consistency.refined_rmse, consistency.refined_correspondences);
+    measure(reference, consistency.reference, consistency.reference_rmse, consistency.reference_correspondences);
+    consistency.computed = true;
+  }
+
   nlohmann::json j;
   j["folder"] = options.folder;
   j["status"] = perception::toString(r.status);
@@ -114,6 +140,19 @@ RefineScansSummary refineScans(const RefineScansOptions& options) {
                      {"initial_cost", r.refinement.initial_cost},
                      {"final_cost", r.refinement.final_cost},
                      {"pairs", r.refinement.pairs.size()}};
+  if (consistency.computed) {
+    const auto side = [&](const std::vector<solvers::PairReport>& pairs, double rmse, size_t n) {
+      nlohmann::json pj = nlohmann::json::array();
+      for (const solvers::PairReport& p : pairs)
+        pj.push_back({{"i", files[static_cast<size_t>(p.i)]}, {"j", files[static_cast<size_t>(p.j)]},
+                      {"correspondences", p.correspondences}, {"rmse_m", p.rmse_final}});
+      return nlohmann::json{{"rmse_m", rmse}, {"correspondences", n}, {"pairs", pj}};
+    };
+    j["consistency"] = {{"what", "point-to-plane RMS over the overlap graph's pairs at each pose set (bun.conf: the reference)"},
+                        {"sequential", side(consistency.sequential, consistency.sequential_rmse, consistency.sequential_correspondences)},
+                        {"refined", side(consistency.refined, consistency.refined_rmse, consistency.refined_correspondences)},
+                        {"reference", side(consistency.reference, consistency.reference_rmse, consistency.reference_correspondences)}};
+  }
   summary.seconds_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["time_split_s"] = {{"features", r.seconds_features}, {"coarse", r.seconds_coarse}, {"icp", r.seconds_icp},
                        {"refinement", r.seconds_refinement}, {"total", summary.seconds_total}};

@@ -209,6 +209,20 @@ Matrix6d sqrtInformationTransposed(const Matrix6d& information) {
   return llt.matrixL().transpose();
 }
 
+/// The candidate pairs as (i < j), sorted and unique; every pair without candidates.
+std::vector<std::pair<int, int>> pairList(int n, const std::vector<std::pair<int, int>>* candidate_pairs) {
+  std::vector<std::pair<int, int>> pairs;
+  if (candidate_pairs) {
+    for (auto [i, j] : *candidate_pairs) pairs.emplace_back(std::min(i, j), std::max(i, j));
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  } else {
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
+  }
+  return pairs;
+}
+
 double seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -230,15 +244,7 @@ MultiViewResult refineMultiView(const std::vector<RefinementView>& views, const 
     result.seconds = seconds(start);
     return result;
   }
-  std::vector<std::pair<int, int>> pairs;
-  if (candidate_pairs) {
-    for (auto [i, j] : *candidate_pairs) pairs.emplace_back(std::min(i, j), std::max(i, j));
-    std::sort(pairs.begin(), pairs.end());
-    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  } else {
-    for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
-  }
+  const std::vector<std::pair<int, int>> pairs = pairList(n, candidate_pairs);
   std::vector<Matrix6d> prior_sqrt;
   for (const RelativePosePrior& p : priors) prior_sqrt.push_back(sqrtInformationTransposed(p.information));
 
@@ -357,6 +363,35 @@ MultiViewResult refineMultiView(const std::vector<RefinementView>& views, const 
   result.status = !all ? RefinementStatus::kDisconnected : converged ? RefinementStatus::kOk : RefinementStatus::kNotConverged;
   result.seconds = seconds(start);
   return result;
+}
+
+std::vector<PairReport> pairResiduals(const std::vector<RefinementView>& views, const std::vector<Isometry3>& T_world_view,
+                                      const MultiViewSettings& settings, const std::vector<std::pair<int, int>>* candidate_pairs) {
+  checkInputs(views, T_world_view, {}, settings, candidate_pairs);
+  const Refiner refiner(views, settings);
+  std::vector<PairReport> out;
+  for (const auto& [i, j] : pairList(static_cast<int>(views.size()), candidate_pairs)) {
+    PairMatches m;
+    m.i = i, m.j = j;
+    m.i_to_j = refiner.match(i, j, T_world_view);
+    m.j_to_i = refiner.match(j, i, T_world_view);
+    if (m.size() < static_cast<size_t>(settings.min_pair_correspondences)) continue;
+    PairReport r;
+    r.i = i, r.j = j;
+    r.correspondences = m.size();
+    r.rmse_initial = r.rmse_final = refiner.rmse(m, T_world_view);
+    out.push_back(r);
+  }
+  return out;
+}
+
+double pooledRmse(const std::vector<PairReport>& pairs) {
+  double sum = 0.0, count = 0.0;
+  for (const PairReport& p : pairs) {
+    sum += p.rmse_final * p.rmse_final * static_cast<double>(p.correspondences);
+    count += static_cast<double>(p.correspondences);
+  }
+  return count > 0.0 ? std::sqrt(sum / count) : 0.0;
 }
 
 }  // namespace tactex::solvers

@@ -31,6 +31,17 @@ TEST(RefineScans, TheStanfordBunnyRegistersWithinHalfADegreeAndAMillimetre) {
     EXPECT_LT(scan["refined"]["trans_m"].get<double>(), 0.001) << scan["file"];
   }
   EXPECT_TRUE(fs::is_regular_file(out / "merged.ply"));
+  // How well each pose set makes the scans agree over the overlap graph. Measured here: refined
+  // 0.225 mm, sequential 0.235 mm, bun.conf's own poses 0.238 mm: the refinement fits the scans better
+  // than the reference it is scored against (notebooks_docs/refinement.md).
+  const auto& consistency = summary["consistency"];
+  ASSERT_TRUE(consistency.is_object()) << "bun.conf scores every scan: the consistency is computed";
+  const double refined = consistency["refined"]["rmse_m"], sequential = consistency["sequential"]["rmse_m"],
+               reference = consistency["reference"]["rmse_m"];
+  EXPECT_EQ(consistency["refined"]["pairs"].size(), 8u);
+  EXPECT_LT(refined, sequential);
+  EXPECT_LT(refined, reference);
+  EXPECT_GT(refined, 0.0001);  // real scans: sensor noise remains
 }
 
 }  // namespace

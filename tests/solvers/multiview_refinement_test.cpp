@@ -150,6 +150,32 @@ TEST(MultiViewRefinement, AViewThatOverlapsNothingIsReportedDisconnectedAndKeeps
   EXPECT_LT(rotationErrorDeg(r.T_world_view[1], T_w_1), 1e-4);
 }
 
+// pairResiduals scores a pose set without solving: zero at the true poses of exact samples, the
+// refinement's own figure at its result, larger off the truth; pooledRmse weighs pairs by matches.
+TEST(MultiViewRefinement, PairResidualsScoreAPoseSetWithoutSolving) {
+  const Isometry3 T_w_0 = Isometry3::Identity();
+  const Isometry3 T_w_1 = pose(20.0, Vec3(0.3, 1.0, 0.2), Vec3(0.02, -0.01, 0.03));
+  const std::vector<RefinementView> views = {viewOf(object(), T_w_0, false), viewOf(object(), T_w_1, false)};
+  const std::vector<solvers::PairReport> at_truth = solvers::pairResiduals(views, {T_w_0, T_w_1});
+  ASSERT_EQ(at_truth.size(), 1u);
+  EXPECT_GT(at_truth[0].correspondences, 500u);
+  EXPECT_LT(at_truth[0].rmse_final, 1e-6);
+  const Isometry3 off = pose(0.5, Vec3(1.0, -0.5, 0.3), Vec3(0.0005, 0.0, 0.0)) * T_w_1;
+  const std::vector<solvers::PairReport> at_off = solvers::pairResiduals(views, {T_w_0, off});
+  ASSERT_EQ(at_off.size(), 1u);
+  EXPECT_GT(at_off[0].rmse_final, 1e-4);
+  const solvers::MultiViewResult r = refineMultiView(views, {T_w_0, off});
+  ASSERT_EQ(r.pairs.size(), 1u);
+  EXPECT_NEAR(solvers::pairResiduals(views, r.T_world_view)[0].rmse_final, r.pairs[0].rmse_final, 1e-9);
+  // Pooled: sqrt((n1 r1^2 + n2 r2^2) / (n1 + n2)).
+  solvers::PairReport a, b;
+  a.correspondences = 100, a.rmse_final = 0.001;
+  b.correspondences = 300, b.rmse_final = 0.002;
+  EXPECT_NEAR(solvers::pooledRmse({a, b}), std::sqrt((100 * 1e-6 + 300 * 4e-6) / 400.0), 1e-12);
+  EXPECT_EQ(solvers::pooledRmse({}), 0.0);
+  EXPECT_THROW(solvers::pairResiduals(views, {T_w_0}), std::invalid_argument);  // one pose for two views
+}
+
 TEST(MultiViewRefinement, MisuseThrows) {
   const std::vector<RefinementView> views(2);
   EXPECT_THROW(refineMultiView(views, {Isometry3::Identity()}), std::invalid_argument);  // one pose for two views

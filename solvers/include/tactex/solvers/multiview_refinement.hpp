@@ -96,4 +96,17 @@ MultiViewResult refineMultiView(const std::vector<RefinementView>& views, const 
                                 const std::vector<RelativePosePrior>& priors = {}, const MultiViewSettings& settings = {},
                                 const std::vector<std::pair<int, int>>* candidate_pairs = nullptr);
 
+/// The point-to-plane residuals of every overlapping pair at the given poses, without solving: for
+/// each candidate pair (all pairs without `candidate_pairs`), correspondences found at these poses
+/// exactly as refineMultiView finds them (gate, normal angle, sources per view), kept when at least
+/// min_pair_correspondences; rmse_initial = rmse_final = the RMS at these poses. For comparing pose
+/// sets (sequential, refined, a reference) by how well they make the views agree. Misuse throws as
+/// refineMultiView does.
+std::vector<PairReport> pairResiduals(const std::vector<RefinementView>& views, const std::vector<Isometry3>& T_world_view,
+                                      const MultiViewSettings& settings = {},
+                                      const std::vector<std::pair<int, int>>* candidate_pairs = nullptr);
+
+/// RMS over all the pairs' residuals together (each pair weighted by its correspondences); 0 for none.
+double pooledRmse(const std::vector<PairReport>& pairs);
+
 }  // namespace tactex::solvers
