@@ -407,6 +407,7 @@ int main(int argc, char** argv) {
                 << r.detections << " contour(s), " << r.detections_matched << " matched (IoU >= 0.5)\n"
                 << "  detection recall " << r.recall << ", precision " << r.precision << "; contour IoU median "
                 << r.contour_iou_median << "; superquadric size error median " << r.size_error_median
+                << " (the same fit to the true exposed part, every side seen: " << r.size_error_full_view_median << ")"
                 << ", centre error median " << r.center_error_median << " m"
                 << (r.surface_distance_median >= 0.0 ? "; deformable surface distance median " + std::to_string(r.surface_distance_median) + " m" : std::string())
                 << "\n"

@@ -77,6 +77,7 @@ RocksSummary runTerrains(const RocksOptions& options) {
       pooled.grasp_succeeded += r.grasp_succeeded, pooled.grasps += r.grasps, pooled.holding += r.holding;
       pooled.lifted_rocks += r.lifted_rocks;
       for (const auto& [from, to] : {std::pair{&r.ious, &pooled.ious}, std::pair{&r.size_errors, &pooled.size_errors},
+                                     std::pair{&r.size_errors_full_view, &pooled.size_errors_full_view},
                                      std::pair{&r.center_errors, &pooled.center_errors},
                                      std::pair{&r.surface_distances, &pooled.surface_distances}})
         to->insert(to->end(), from->begin(), from->end());
@@ -92,6 +93,7 @@ RocksSummary runTerrains(const RocksOptions& options) {
     pooled.precision = fraction(pooled.detections_matched, pooled.detections);
     pooled.contour_iou_median = median(pooled.ious);
     pooled.size_error_median = median(pooled.size_errors);
+    pooled.size_error_full_view_median = median(pooled.size_errors_full_view);
     pooled.center_error_median = median(pooled.center_errors);
     pooled.surface_distance_median = pooled.surface_distances.empty() ? -1.0 : median(pooled.surface_distances);
     pooled.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -104,6 +106,7 @@ RocksSummary runTerrains(const RocksOptions& options) {
               {"model", options.model},
               {"surface_distance_median_m", optionalMetric(pooled.surface_distance_median)},
               {"fit", {{"size_error_median", pooled.size_error_median}, {"center_error_median_m", pooled.center_error_median},
+                       {"size_error_full_view_median", pooled.size_error_full_view_median},
                        {"error_function", solvers::toString(experiments::RockPerceptionSettings{}.fit.error)}}},
               {"terrains", terrains},
               {"perception_s", pooled.perception_s},
@@ -146,6 +149,10 @@ json detectionsJson(const experiments::RockPerceptionResult& result, const exper
       j["size_error"] = ds.size_error, j["center_error_m"] = ds.center_error;
       j["axis_errors"] = vec3(ds.axis_errors);
       summary.size_errors.push_back(ds.size_error);
+      if (ds.size_error_full_view >= 0.0) {
+        j["size_error_full_view"] = ds.size_error_full_view;
+        summary.size_errors_full_view.push_back(ds.size_error_full_view);
+      }
       summary.center_errors.push_back(ds.center_error);
     }
     detections.push_back(j);
@@ -182,7 +189,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
   const experiments::RockPerceptionResult& result = run.steps.front().perception;
   const RangeImage& first_image = run.steps.front().image;
   // Part I's scores: the first capture.
-  const experiments::RockPerceptionScores scores = experiments::scoreRockPerception(result, scene, ids.front());
+  const experiments::RockPerceptionScores scores = experiments::scoreRockPerception(result, scene, ids.front(), {}, settings.perception.fit);
 
   RocksSummary summary;
   summary.rocks = static_cast<int>(scene.rocks.size());
@@ -195,6 +202,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
   summary.precision = scores.precision;
   summary.contour_iou_median = scores.contour_iou_median;
   summary.size_error_median = scores.size_error_median;
+  summary.size_error_full_view_median = scores.size_error_full_view_median;
   summary.center_error_median = scores.center_error_median;
   summary.surface_distance_median = scores.surface_distance_median;
   summary.perception_s = run.seconds_perception;
@@ -326,6 +334,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
         {"model", options.model},
         {"surface_distance_median_m", optionalMetric(scores.surface_distance_median)},
         {"fit", {{"size_error_median", scores.size_error_median}, {"center_error_median_m", scores.center_error_median},
+                 {"size_error_full_view_median", scores.size_error_full_view_median},
                  {"error_function", solvers::toString(settings.perception.fit.error)}}},
         {"rocks", rocks},
         {"detections", detections},

@@ -31,9 +31,10 @@ struct RocksSummary {
   int starts = 0, detections = 0, detections_matched = 0;
   double recall = 0.0, precision = 0.0, contour_iou_median = 0.0;
   double size_error_median = 0.0, center_error_median = 0.0;  // fraction, m
+  double size_error_full_view_median = 0.0;  // the fit to the true exposed part's vertices (DetectionScore::size_error_full_view)
   double perception_s = 0.0, wall_time_s = 0.0;               // features + selection + contours + fits
   // Per detection, for pooling over terrains: IoU (detections on a rock), size and centre errors (matched, fitted).
-  std::vector<double> ious, size_errors, center_errors, surface_distances;
+  std::vector<double> ious, size_errors, size_errors_full_view, center_errors, surface_distances;
   double surface_distance_median = -1.0;  // m (-1: no surfaces)
   // The cycle (stage cycle): perception_s then sums every capture's perception.
   int grasp_graspable = 0, grasp_attempted = 0, grasp_succeeded = 0;  // rocks (ground truth)

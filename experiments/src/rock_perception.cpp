@@ -135,8 +135,27 @@ RegionOverlap overlapWithRocks(const Image<std::uint8_t>& region, const Image<st
   return o;
 }
 
+namespace {
+
+/// Mean |2 a_i - extent_i| / extent_i over the fitted axes i, extents of `exposed` along them.
+double sizeError(const solvers::Superquadric& q, const std::vector<Vec3>& exposed, Eigen::Vector3d* per_axis = nullptr) {
+  double error = 0.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Vec3 u = q.T_world_sq.linear().col(axis);
+    double lo = 1e9, hi = -1e9;
+    for (const Vec3& p : exposed) lo = std::min(lo, p.dot(u)), hi = std::max(hi, p.dot(u));
+    const double e = (2.0 * q.a[axis] - (hi - lo)) / std::max(hi - lo, 1e-6);
+    if (per_axis) (*per_axis)[axis] = e;
+    error += std::abs(e) / 3.0;
+  }
+  return error;
+}
+
+}  // namespace
+
 RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, const TerrainScene& scene,
-                                         const Image<std::uint16_t>& rock_ids, const GraspableRule& rule) {
+                                         const Image<std::uint16_t>& rock_ids, const GraspableRule& rule,
+                                         const solvers::SuperquadricFitSettings& fit) {
   RockPerceptionScores s;
   const size_t n_rocks = scene.rocks.size();
   std::vector<int> visible(n_rocks, 0);
@@ -154,7 +173,7 @@ RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, con
                   visible[i] >= rule.min_visible_pixels;
     s.rocks.push_back(t);
   }
-  std::vector<double> ious, size_errors, center_errors, surface_distances;
+  std::vector<double> ious, size_errors, size_errors_full_view, center_errors, surface_distances;
   for (size_t k = 0; k < result.detections.size(); ++k) {
     const RockDetection& d = result.detections[k];
     const RegionOverlap o = overlapWithRocks(d.region, rock_ids, scene);
@@ -173,15 +192,12 @@ RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, con
         Vec3 centroid = Vec3::Zero();
         for (const Vec3& p : exposed) centroid += p;
         centroid /= static_cast<double>(exposed.size());
-        double error = 0.0;
-        for (int axis = 0; axis < 3; ++axis) {
-          const Vec3 u = q.T_world_sq.linear().col(axis);
-          double lo = 1e9, hi = -1e9;
-          for (const Vec3& p : exposed) lo = std::min(lo, p.dot(u)), hi = std::max(hi, p.dot(u));
-          ds.axis_errors[axis] = (2.0 * q.a[axis] - (hi - lo)) / std::max(hi - lo, 1e-6);
-          error += std::abs(ds.axis_errors[axis]) / 3.0;
+        ds.size_error = sizeError(q, exposed, &ds.axis_errors);
+        const solvers::SuperquadricFit ideal = solvers::fitSuperquadric(exposed, fit);
+        if (ideal.status != solvers::SuperquadricFitStatus::kTooFewPoints && ideal.status != solvers::SuperquadricFitStatus::kFailed) {
+          ds.size_error_full_view = sizeError(ideal.superquadric, exposed);
+          size_errors_full_view.push_back(ds.size_error_full_view);
         }
-        ds.size_error = error;
         if (d.surface.status != perception::DeformableSurfaceStatus::kNoData) {
           const Rock& rock = scene.rocks[static_cast<size_t>(ds.rock)];
           TriangleMesh truth = rock.mesh;
@@ -214,6 +230,7 @@ RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, con
   s.precision = s.detections.empty() ? 0.0 : static_cast<double>(s.detections_matched) / static_cast<double>(s.detections.size());
   s.contour_iou_median = median(ious);
   s.size_error_median = median(size_errors);
+  s.size_error_full_view_median = median(size_errors_full_view);
   s.center_error_median = median(center_errors);
   if (!surface_distances.empty()) s.surface_distance_median = median(surface_distances);
   return s;

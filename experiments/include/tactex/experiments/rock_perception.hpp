@@ -84,6 +84,11 @@ struct DetectionScore {
   double center_error = -1.0;   // m, fitted centre to the exposed part's centroid
   double surface_distance = -1.0;  // m, mean distance of the deformable surface's vertices above the sand to the true rock
   Eigen::Vector3d axis_errors{0, 0, 0};  // signed relative error of 2 a_i per fitted axis (size_error: their mean magnitude)
+  // The shape model with a perfect view: size_error of a superquadric fitted (same settings) to the
+  // true exposed part's mesh vertices, every side seen and no noise (-1: not computed). Near zero for
+  // a smooth superquadric rock; for a bumpy one, what the extents' bumps alone cost (not a bound: a
+  // partial view's fit can score lower by chance).
+  double size_error_full_view = -1.0;
 };
 
 struct RockPerceptionScores {
@@ -93,6 +98,7 @@ struct RockPerceptionScores {
   double recall = 0.0, precision = 0.0;  // fractions; over graspable rocks / over detections
   double contour_iou_median = 0.0;       // over detections overlapping a rock (NaN: none)
   double size_error_median = 0.0, center_error_median = 0.0;  // over matched detections with a fit (NaN: none)
+  double size_error_full_view_median = 0.0;  // the same detections' size_error_full_view (NaN: none)
   double surface_distance_median = -1.0;  // m, over matched detections with a surface (-1: none)
 };
 
@@ -105,7 +111,9 @@ struct RegionOverlap {
 };
 RegionOverlap overlapWithRocks(const Image<std::uint8_t>& region, const Image<std::uint16_t>& rock_ids, const TerrainScene& scene);
 
+/// `fit` is the perception's superquadric settings: the full-view fits use them too.
 RockPerceptionScores scoreRockPerception(const RockPerceptionResult& result, const TerrainScene& scene,
-                                         const Image<std::uint16_t>& rock_ids, const GraspableRule& rule = {});
+                                         const Image<std::uint16_t>& rock_ids, const GraspableRule& rule = {},
+                                         const solvers::SuperquadricFitSettings& fit = RockPerceptionSettings{}.fit);
 
 }  // namespace tactex::experiments
