@@ -279,6 +279,11 @@ int main(int argc, char** argv) {
   rocks_cmd->add_option("--model", rocks.model, "superquadric, or surface: deformable surfaces too (Sec. 4)")->capture_default_str();
   rocks_cmd->add_option("--terrains", rocks.terrains, "Terrains to run, seeds --seed (or the scene's) upwards; scores pooled")->capture_default_str();
   rocks_cmd->add_flag("!--no-pictures", rocks.pictures, "Do not write the pictures");
+  rocks_cmd->add_option("--fit-error", rocks.fit_error, "Superquadric error function: paper (Eq. 6), solina-bajcsy or radial")
+      ->capture_default_str();
+  rocks_cmd->add_option("--footprint-stride", rocks.footprint_stride,
+                        "The fit also takes the terrain footprint of every this-th point (0: none)")
+      ->capture_default_str();
 
   auto* sweep_cmd = app.add_subcommand("sweep", "Parameter sweeps: run a sweep file's trials in worker processes, merge them into CSV");
   sweep_cmd->require_subcommand(1);

@@ -28,6 +28,9 @@ std::string RocksOptions::validate() const {
   if (stage != "perception" && stage != "cycle") return "unknown --stage '" + stage + "' (perception, cycle)";
   if (terrains < 1) return "--terrains must be at least 1";
   if (model != "superquadric" && model != "surface") return "unknown --model '" + model + "' (superquadric, surface)";
+  if (fit_error != "paper" && fit_error != "solina-bajcsy" && fit_error != "radial")
+    return "unknown --fit-error '" + fit_error + "' (paper, solina-bajcsy, radial)";
+  if (footprint_stride < 0) return "--footprint-stride must be >= 0 (0: no footprints)";
   return "";
 }
 
@@ -107,7 +110,7 @@ RocksSummary runTerrains(const RocksOptions& options) {
               {"surface_distance_median_m", optionalMetric(pooled.surface_distance_median)},
               {"fit", {{"size_error_median", pooled.size_error_median}, {"center_error_median_m", pooled.center_error_median},
                        {"size_error_full_view_median", pooled.size_error_full_view_median},
-                       {"error_function", solvers::toString(experiments::RockPerceptionSettings{}.fit.error)}}},
+                       {"error_function", options.fit_error}, {"footprint_stride", options.footprint_stride}}},
               {"terrains", terrains},
               {"perception_s", pooled.perception_s},
               {"time_split_s", timeJson(pooled)},
@@ -167,6 +170,10 @@ RocksSummary runTerrain(const RocksOptions& options) {
   experiments::RockCycleSettings settings;
   settings.model = experiments::rockModelFromString(options.model);
   settings.perception.surfaces = settings.model == experiments::RockModel::kSurface;
+  settings.perception.fit.error = options.fit_error == "paper"    ? solvers::SuperquadricError::kPaper
+                                  : options.fit_error == "radial" ? solvers::SuperquadricError::kRadial
+                                                                  : solvers::SuperquadricError::kSolinaBajcsy;
+  settings.perception.footprint_stride = options.footprint_stride;
   sim::SimulatedRockSite site(scene);
   settings.grasp.jaw_radius = site.gripper().jaw_radius;
   settings.grasp.open_angle = site.gripper().open_angle;
@@ -335,7 +342,8 @@ RocksSummary runTerrain(const RocksOptions& options) {
         {"surface_distance_median_m", optionalMetric(scores.surface_distance_median)},
         {"fit", {{"size_error_median", scores.size_error_median}, {"center_error_median_m", scores.center_error_median},
                  {"size_error_full_view_median", scores.size_error_full_view_median},
-                 {"error_function", solvers::toString(settings.perception.fit.error)}}},
+                 {"error_function", solvers::toString(settings.perception.fit.error)},
+                 {"footprint_stride", settings.perception.footprint_stride}}},
         {"rocks", rocks},
         {"detections", detections},
         {"features", {{"regions", result.features.regions.size()}, {"shadow_pixels", feature_pixels[0]},

@@ -7,6 +7,8 @@
 // contact sheet of the grasps and summary.json, scored against the scene's ground truth.
 // notebooks_docs/rocks.md.
 
+#include <tactex/experiments/rock_perception.hpp>
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -22,6 +24,8 @@ struct RocksOptions {
                                       // one rock after another, sensing again after each (part II)
   int terrains = 1;                   // > 1: that many terrains, seeds seed, seed + 1, ... (pooled scores)
   std::string model = "superquadric";  // or surface: deformable surfaces too (rock paper Sec. 4)
+  std::string fit_error = "solina-bajcsy";  // the superquadric's error function: paper, solina-bajcsy or radial
+  int footprint_stride = experiments::RockPerceptionSettings{}.footprint_stride;  // RockPerceptionSettings
   bool pictures = true;
   std::string validate() const;
 };

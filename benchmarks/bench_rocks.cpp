@@ -94,13 +94,16 @@ void BM_FitRock(benchmark::State& bench, solvers::SuperquadricError error, bool 
 
 const auto kPaper = solvers::SuperquadricError::kPaper;
 const auto kSolina = solvers::SuperquadricError::kSolinaBajcsy;
+const auto kRadial = solvers::SuperquadricError::kRadial;
 
 BENCHMARK_CAPTURE(BM_FitRock, paper, kPaper, true, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FitRock, solina_bajcsy, kSolina, true, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitRock, radial, kRadial, true, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FitRock, paper_one_start, kPaper, false, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FitRock, solina_bajcsy_one_start, kSolina, false, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FitRock, paper_autodiff, kPaper, true, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FitRock, solina_bajcsy_autodiff, kSolina, true, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitRock, radial_autodiff, kRadial, true, false)->Unit(benchmark::kMillisecond);
 
 // ---- Features, selection and contours on one range image (the issue's <= 0.3 s per image) --------
 // The default terrain (configs/scenes/rocks.yaml, seed 0: 8 rocks) captured once by the simulated

@@ -22,6 +22,10 @@
 //   kPaper, rock paper Eq. (6):  r = F - 1,                     dr = dF
 //   kSolinaBajcsy:  r = s (F^e1 - 1), s = sqrt(a1 a2 a3 / V0),  dr = s e1 F^(e1 - 1) dF
 //     + (dr/de1 += s F^e1 ln F) + (dr/da_k += r / (2 a_k))
+//   kRadial:  r = n (1 - F^(-e1/2)), n = |P| = |q - t| (the rotation keeps lengths; F scales as
+//     s^(2/e1) along the ray from the centre, which meets the surface at s = F^(-e1/2)),
+//     dr = n (e1/2) F^(-e1/2 - 1) dF + (dr/de1 += n (1/2) ln F F^(-e1/2))
+//     + (dr/dt += -((q - t) / n) (1 - F^(-e1/2)))
 // V0 (the start's a1 a2 a3) only rescales the cost to be dimensionless: the minimiser is unchanged.
 //
 // Speed (2,000 points in a few milliseconds): a residual block holds 128 points, evaluated together
@@ -80,6 +84,10 @@ T residualOf(const T* a, const T* e, const T* omega, const T* t, const Vec3& q, 
   const T A = exp(log(x * x + eps) / e[1]) + exp(log(y * y + eps) / e[1]);
   const T F = exp(e[1] / e[0] * log(A)) + exp(log(z * z + eps) / e[0]);  // rock paper Eq. (5)
   if (error == SuperquadricError::kPaper) return F - T(1.0);            // rock paper Eq. (6)
+  if (error == SuperquadricError::kRadial) {  // the distance along the ray from the centre
+    const T n = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] + eps);
+    return n * (T(1.0) - exp(-e[0] / T(2.0) * log(F)));
+  }
   return sqrt(a[0] * a[1] * a[2] * T(inverse_volume)) * (exp(e[0] * log(F)) - T(1.0));
 }
 
@@ -145,8 +153,8 @@ class SuperquadricCost final : public ceres::CostFunction {
       for (int k = 0; k < kBlockSizes[b]; ++k) at[static_cast<size_t>(kBlockOffsets[b] + k)] = parameters[b][k];
     const bool reuse = cached_ && at == cached_at_;
     cached_ = false;  // until this evaluation has filled the cache
-    const bool paper = error_ == SuperquadricError::kPaper;
-    const double s = paper ? 1.0 : std::sqrt(a[0] * a[1] * a[2] * inverse_volume_);
+    const bool paper = error_ == SuperquadricError::kPaper, radial = error_ == SuperquadricError::kRadial;
+    const double s = paper || radial ? 1.0 : std::sqrt(a[0] * a[1] * a[2] * inverse_volume_);
     const double inv_e1 = 1.0 / e[0], inv_e2 = 1.0 / e[1];
     Mat3 R;
     ceres::AngleAxisToRotationMatrix(parameters[2], ceres::ColumnMajorAdapter3x3(R.data()));
@@ -166,12 +174,15 @@ class SuperquadricCost final : public ceres::CostFunction {
       H_ = (lz_ * inv_e1).exp();
       if (!paper) {
         lF_ = (G_ + H_).log();
-        Fe_ = (lF_ * e[0]).exp();
+        Fe_ = (lF_ * (radial ? -0.5 * e[0] : e[0])).exp();  // F^e1, or F^(-e1/2) for kRadial
       }
     }
+    const ChunkArray n = radial ? ChunkArray((dx.square() + dy.square() + dz.square() + kEpsilon).sqrt()) : ChunkArray();
     Eigen::Map<Eigen::ArrayXd> r(residuals, X_.size());
     if (paper)
       r = G_ + H_ - 1.0;  // rock paper Eq. (6)
+    else if (radial)
+      r = n * (1.0 - Fe_);
     else
       r = s * (Fe_ - 1.0);
     if (!r.allFinite()) return false;
@@ -194,7 +205,15 @@ class SuperquadricCost final : public ceres::CostFunction {
         J.col(5 + k) = Jl(k, 0) * cx + Jl(k, 1) * cy + Jl(k, 2) * cz;  // J_l (g x P)
         J.col(8 + k) = -(R(k, 0) * gx + R(k, 1) * gy + R(k, 2) * gz);   // -R g
       }
-      if (!paper) {
+      if (radial) {
+        const ChunkArray scale = n * (0.5 * e[0]) * Fe_ / (G_ + H_);  // dr/dF
+        for (int k = 0; k < 11; ++k) J.col(k) *= scale;
+        J.col(3) += 0.5 * n * lF_ * Fe_;
+        const ChunkArray along = (1.0 - Fe_) / n;  // dn/dt = -(q - t) / n
+        J.col(8) -= dx * along;
+        J.col(9) -= dy * along;
+        J.col(10) -= dz * along;
+      } else if (!paper) {
         const ChunkArray scale = s * e[0] * Fe_ / (G_ + H_);  // dr/dF
         for (int k = 0; k < 11; ++k) J.col(k) *= scale;
         J.col(3) += s * Fe_ * lF_;
@@ -215,7 +234,8 @@ class SuperquadricCost final : public ceres::CostFunction {
   Eigen::ArrayXd X_, Y_, Z_;  // the points in the start frame
   SuperquadricError error_;
   double inverse_volume_;
-  // The cache: ln q_x, ln q_y, ln q_z, A_x, A_y, ln A, G, H, ln F, F^e1 per point at `cached_at_`.
+  // The cache: ln q_x, ln q_y, ln q_z, A_x, A_y, ln A, G, H, ln F, F^e1 (kRadial: F^(-e1/2)) per
+  // point at `cached_at_`.
   mutable bool cached_ = false;
   mutable std::array<double, 11> cached_at_{};
   mutable Eigen::ArrayXd lx_, ly_, lz_, Ax_, Ay_, lA_, G_, H_, lF_, Fe_;
@@ -272,7 +292,9 @@ Statistics statistics(const Superquadric& sq, const std::vector<Vec3>& p, Superq
     const ChunkArray d = (X.square() + Y.square() + Z.square()).sqrt() * (1.0 - (lF * (-0.5 * e1)).exp());
     sum_f += (F - 1.0).square().sum();
     sum_d += d.square().sum();
-    sum_r += error == SuperquadricError::kPaper ? (F - 1.0).square().sum() : (s * ((lF * e1).exp() - 1.0)).square().sum();
+    sum_r += error == SuperquadricError::kPaper    ? (F - 1.0).square().sum()
+             : error == SuperquadricError::kRadial ? d.square().sum()
+                                                   : (s * ((lF * e1).exp() - 1.0)).square().sum();
   }
   Statistics out;
   out.cost = 0.5 * sum_r;
@@ -517,6 +539,8 @@ const char* toString(SuperquadricError error) {
       return "paper";
     case SuperquadricError::kSolinaBajcsy:
       return "solina-bajcsy";
+    case SuperquadricError::kRadial:
+      return "radial";
   }
   return "unknown";
 }
@@ -536,7 +560,8 @@ const char* toString(SuperquadricFitStatus status) {
 }
 
 std::string SuperquadricFitSettings::validate() const {
-  if (error != SuperquadricError::kPaper && error != SuperquadricError::kSolinaBajcsy) return "unknown error function";
+  if (error != SuperquadricError::kPaper && error != SuperquadricError::kSolinaBajcsy && error != SuperquadricError::kRadial)
+    return "unknown error function";
   if (!(min_exponent > 0.0 && min_exponent < max_exponent && max_exponent <= 4.0))
     return "exponent bounds must satisfy 0 < min_exponent < max_exponent <= 4";
   if (!(min_size > 0.0 && min_size < max_size && std::isfinite(max_size)))

@@ -51,6 +51,22 @@ TEST(Rocks, ThePerceptionStageWritesTheRangeImagesPicturesAndAScoredSummary) {
   const json s2 = json::parse(in2);
   EXPECT_EQ(s2["detections"], s["detections"]);
   EXPECT_EQ(s2["rocks"], s["rocks"]);
+  EXPECT_EQ(s["fit"]["error_function"], "solina-bajcsy");
+  EXPECT_EQ(s["fit"]["footprint_stride"], 8);
+  // Another error function from the command line: the same detections, other superquadrics.
+  const fs::path radial = fs::path(test::scratchFolder("rocks_perception_radial")) / "run";
+  ASSERT_EQ(tactex("rocks --scene " + scene + " --out " + radial.string() +
+                   " --seed 4 --no-pictures --stage perception --fit-error radial --footprint-stride 16")
+                .exit_code,
+            0);
+  std::ifstream in3(radial / "summary.json");
+  const json s3 = json::parse(in3);
+  EXPECT_EQ(s3["fit"]["error_function"], "radial");
+  EXPECT_EQ(s3["fit"]["footprint_stride"], 16);
+  ASSERT_EQ(s3["detections"].size(), s["detections"].size());
+  EXPECT_EQ(s3["detection"], s["detection"]);
+  EXPECT_NE(s3["detections"][0]["superquadric"], s["detections"][0]["superquadric"]);
+  EXPECT_LT(s3["fit"]["center_error_median_m"].get<double>(), 0.015);
 }
 
 TEST(Rocks, SeveralTerrainsPoolTheirScores) {
@@ -144,6 +160,11 @@ TEST(Rocks, TheSurfaceModelAddsDeformableSurfacesScoredAgainstTheTrueRocks) {
   for (const json& d : s["detections"]) with_surface += d.contains("surface");
   EXPECT_GE(with_surface, 1);
   EXPECT_EQ(tactex("rocks --scene " + test::sourcePath("configs/scenes/rocks.yaml") + " --out " + out.string() + "2 --model mesh").exit_code, 2);
+  const CommandResult bad_error =
+      tactex("rocks --scene " + test::sourcePath("configs/scenes/rocks.yaml") + " --out " + out.string() + "3 --fit-error l2");
+  EXPECT_EQ(bad_error.exit_code, 2);
+  EXPECT_NE(bad_error.output.find("unknown --fit-error 'l2' (paper, solina-bajcsy, radial)"), std::string::npos) << bad_error.output;
+  EXPECT_FALSE(fs::exists(out.string() + "3"));
 }
 
 TEST(Rocks, BadScenesFailWithOneLineAndWriteNothing) {

@@ -113,12 +113,12 @@ struct Case {
 std::string caseName(const testing::TestParamInfo<Case>& info) {
   const Case& c = info.param;
   return std::string(kShapes[c.shape].name) + "_noise" + std::to_string(std::lround(c.noise * 1e6)) + "um_" + (c.top_only ? "top" : "full") + "_" +
-         (c.error == SuperquadricError::kPaper ? "paper" : "solinabajcsy");
+         (c.error == SuperquadricError::kPaper ? "paper" : c.error == SuperquadricError::kRadial ? "radial" : "solinabajcsy");
 }
 
 std::vector<Case> allCases() {
   std::vector<Case> cases;
-  for (const SuperquadricError error : {SuperquadricError::kPaper, SuperquadricError::kSolinaBajcsy})
+  for (const SuperquadricError error : {SuperquadricError::kPaper, SuperquadricError::kSolinaBajcsy, SuperquadricError::kRadial})
     for (int shape = 0; shape < 3; ++shape)
       for (const double noise : {0.0, 0.0005, 0.001})
         for (const bool top_only : {false, true}) cases.push_back({shape, noise, top_only, error});
@@ -219,6 +219,19 @@ TEST_P(SuperquadricFitSweep, RecoversTheSurface) {
     }
     return;
   }
+  if (c.error == SuperquadricError::kRadial) {
+    // kRadial with noise: the residual is the distance itself, so the seen surface is within half the
+    // noise from either view, and on full views the centre, semi-axes and exponents too. On a top
+    // view nothing holds the hidden side (no volume term): it is not checked (up to 5.5 mm off here).
+    EXPECT_EQ(fit.status, SuperquadricFitStatus::kOk);
+    EXPECT_LT(o.seen_mm, 0.5 * noise_mm) << "held-out seen surface";
+    if (!c.top_only) {
+      EXPECT_LT(o.centre_mm, 0.5) << "centre";
+      EXPECT_LT(o.size_error, 0.05) << "semi-axes";
+      EXPECT_LT(o.exponent_error, 0.1) << "exponents";
+    }
+    return;
+  }
   // kSolinaBajcsy with noise: the seen surface within half the noise (sigma per coordinate), and on
   // full views the centre, semi-axes (10%) and exponents.
   EXPECT_EQ(fit.status, SuperquadricFitStatus::kOk);
@@ -263,6 +276,34 @@ TEST(SuperquadricFitComparison, SolinaBajcsyFitsNoisyDataBetterThanThePapersErro
   EXPECT_LT(worst_solina, worst_paper);
 }
 
+TEST(SuperquadricFitComparison, RadialFitsClosedViewsBestAndLeavesAnOpenSideFree) {
+  // The noisy cases again, kRadial against kSolinaBajcsy: on full views (the surface closed all round)
+  // the radial distance fits the held-out surface better; on top views its hidden side is free (no
+  // volume term), so Solina-Bajcsy's whole-surface error is lower there. The rocks close that side
+  // with footprints on the terrain and fit kRadial (notebooks_docs/rocks.md).
+  double full_radial = 0.0, full_solina = 0.0, top_all_radial = 0.0, top_all_solina = 0.0;
+  int full = 0, top = 0;
+  for (const Case& c : allCases()) {
+    if (c.noise == 0.0 || c.error != SuperquadricError::kRadial) continue;
+    const Outcome radial = run(c);
+    Case other = c;
+    other.error = SuperquadricError::kSolinaBajcsy;
+    const Outcome solina = run(other);
+    if (c.top_only) {
+      top_all_radial += radial.all_mm, top_all_solina += solina.all_mm, ++top;
+    } else {
+      full_radial += radial.all_mm, full_solina += solina.all_mm, ++full;
+    }
+  }
+  std::printf("  mean held-out whole-surface error: full views radial %.3f / solina-bajcsy %.3f mm (%d cases), "
+              "top views %.3f / %.3f mm (%d)\n",
+              full_radial / full, full_solina / full, full, top_all_radial / top, top_all_solina / top, top);
+  ASSERT_EQ(full, 6);
+  ASSERT_EQ(top, 6);
+  EXPECT_LT(full_radial, full_solina);
+  EXPECT_GT(top_all_radial, top_all_solina);
+}
+
 INSTANTIATE_TEST_SUITE_P(Superquadric, SuperquadricFitSweep, testing::ValuesIn(allCases()), caseName);
 
 // --- The definitions ------------------------------------------------------------------------------------
@@ -301,7 +342,7 @@ TEST(SuperquadricFit, AnalyticJacobianMatchesAutomaticDifferentiation) {
   const double inverse_volume = 1.0 / (0.02 * 0.02 * 0.02);
   int checked = 0;
   for (const detail::Evaluation evaluation : {detail::Evaluation::kAnalytic, detail::Evaluation::kAnalyticAfterResiduals}) {
-    for (const SuperquadricError error : {SuperquadricError::kPaper, SuperquadricError::kSolinaBajcsy}) {
+    for (const SuperquadricError error : {SuperquadricError::kPaper, SuperquadricError::kSolinaBajcsy, SuperquadricError::kRadial}) {
       for (int trial = 0; trial < 8; ++trial) {
         detail::SuperquadricParameters x;
         x << 0.01 + 0.04 * u(rng), 0.01 + 0.04 * u(rng), 0.01 + 0.04 * u(rng), 0.1 + 1.9 * u(rng), 0.1 + 1.9 * u(rng),
@@ -341,7 +382,7 @@ TEST(SuperquadricFit, AnalyticJacobianMatchesAutomaticDifferentiation) {
       }
     }
   }
-  EXPECT_EQ(checked, 32);
+  EXPECT_EQ(checked, 48);
 }
 
 // --- Inputs and settings --------------------------------------------------------------------------------
@@ -455,7 +496,7 @@ TEST(SuperquadricFit, OneStartOrNoSubsampleFitAsWell) {
 TEST(SuperquadricFit, AutomaticDifferentiationGivesTheSameFit) {
   std::mt19937_64 rng(9);
   const std::vector<Vec3> points = withNoise(sampleTruth(rock(), 500, true, rng), 0.0005, rng);
-  for (const SuperquadricError error : {SuperquadricError::kPaper, SuperquadricError::kSolinaBajcsy}) {
+  for (const SuperquadricError error : {SuperquadricError::kPaper, SuperquadricError::kSolinaBajcsy, SuperquadricError::kRadial}) {
     SuperquadricFitSettings settings;
     settings.error = error;
     const SuperquadricFit analytic = fitSuperquadric(points, settings);

@@ -24,6 +24,9 @@ struct RockPerceptionSettings {
   solvers::SuperquadricFitSettings fit = [] {
     solvers::SuperquadricFitSettings f;
     f.max_size = 0.06;  // m: a semi-axis beyond the largest object (R_max 8 cm) is no rock
+    // Solina-Bajcsy (the solver's default). kRadial halves the gap to the full-view reference in the
+    // median size error but overgrows some fits, and the cycle's grasp success falls below 90 %
+    // (notebooks_docs/rocks.md, "The points fitted"); `tactex rocks --fit-error radial` runs it.
     return f;
   }();
   int min_region_points = 30;  // contours enclosing fewer measured points are dropped, not fitted

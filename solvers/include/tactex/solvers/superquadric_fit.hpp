@@ -42,6 +42,10 @@ enum class SuperquadricError {
                  // square of the radial scale, so a residual is ~2 (radial distance) / size whatever the
                  // exponents; the volume factor prefers the smallest superquadric that fits, which keeps
                  // the unseen side of a partial view closed
+  kRadial,       // E = sum_i (|p_i - c| (1 - F(p_i)^(-e1/2)))^2: the radialDistance of each point (m), the
+                 // distance to the surface along the ray from the centre c (Gross & Boult 1988, Whaite &
+                 // Ferrie 1991). No volume factor: a partial view's unseen side is held only by what the
+                 // points close (on the rocks, the footprints), and the fitted extents are not pulled in
 };
 const char* toString(SuperquadricError error);
 
