@@ -66,9 +66,12 @@ InspectSummary inspectCapture(const InspectOptions& options) {
 
 InspectSummary inspectFrames(const InspectInput& in, const InspectOptions& options, const Scene* scene) {
   if (options.out.empty()) throw InputError("inspect: an output folder is needed");
-  for (const std::string& p : {options.perception.noisy_pixels.validate(), options.perception.plane.validate(),
-                               options.perception.candidates.validate(), options.initial_push.validate()})
-    if (!p.empty()) throw InputError("inspect: " + p);
+  for (const auto& [section, problem] :
+       {std::pair<const char*, std::string>{"filter.noisy_pixels", options.perception.noisy_pixels.validate()},
+        {"perception.plane", options.perception.plane.validate()},
+        {"perception.candidates", options.perception.candidates.validate()},
+        {"perception.initial_push", options.initial_push.validate()}})
+    if (!problem.empty()) throw InputError(std::string("inspect: ") + section + ": " + problem);
   if (in.frames.empty()) throw InputError(in.source, "no frames to inspect");
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<const RgbdFrame*> pointers;
