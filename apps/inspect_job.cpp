@@ -136,6 +136,7 @@ InspectSummary inspectFrames(const InspectInput& in, const InspectOptions& optio
   const std::map<std::uint16_t, std::string>& ids = in.true_ids;
   j["candidate_count"] = candidates.candidates.size();
   j["candidates"] = json::array();
+  std::set<std::string> matched;  // true objects some candidate lies on
   for (const perception::Candidate& c : candidates.candidates) {
     json cj = {{"id", c.id}, {"points", c.pixels.size()}, {"centroid_camera", vec(c.centroid)},
                {"centroid_world", vec(T_world_camera * c.centroid)}, {"height_m", c.height}, {"reachable", c.reachable}};
@@ -145,8 +146,9 @@ InspectSummary inspectFrames(const InspectInput& in, const InspectOptions& optio
       std::map<std::uint16_t, size_t> votes;
       for (size_t i : c.pixels) ++votes[frames[0].instance.data[i]];
       const auto best = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) { return a.second < b.second; });
-      cj["match"] = {{"object", best->first == 0 || !ids.count(best->first) ? "background" : ids.at(best->first)},
-                     {"overlap", static_cast<double>(best->second) / static_cast<double>(c.pixels.size())}};
+      const std::string object = best->first == 0 || !ids.count(best->first) ? "background" : ids.at(best->first);
+      cj["match"] = {{"object", object}, {"overlap", static_cast<double>(best->second) / static_cast<double>(c.pixels.size())}};
+      matched.insert(object);
     }
     j["candidates"].push_back(cj);
   }
@@ -154,8 +156,6 @@ InspectSummary inspectFrames(const InspectInput& in, const InspectOptions& optio
     std::map<std::uint16_t, size_t> visible;
     for (const std::uint16_t v : frames[0].instance.data)
       if (v != 0) ++visible[v];
-    std::set<std::string> matched;
-    for (const json& c : j["candidates"]) matched.insert(c["match"]["object"].get<std::string>());
     j["unmatched_true_objects"] = json::array();
     for (const auto& [value, id] : ids)
       if (!matched.count(id)) j["unmatched_true_objects"].push_back({{"id", id}, {"visible_pixels", visible[value]}});
