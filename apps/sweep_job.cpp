@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -132,6 +133,33 @@ std::string duration(double s) {
   return out.str();
 }
 
+/// FNV-1a, 64 bits, as 16 hex digits: a file's text in sweep.json (stable across runs and machines).
+std::string textHash(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+/// What every trial shares besides its values: the command, its options and the base files' text.
+json baseFingerprint(const experiments::SweepSpec& spec) {
+  const auto text = [](const std::string& path, const std::string& otherwise) {
+    if (path.empty()) return otherwise;
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream all;
+    all << in.rdbuf();
+    return all.str();
+  };
+  // Paths are left out: the same files moved with their project are the same base.
+  return {{"command", spec.command},
+          {"pushes", spec.pushes},
+          {"model", spec.model},
+          {"generator", spec.generator},
+          {"scene_text", textHash(text(spec.scene, embeddedDefaultScene()))},
+          {"config_text", textHash(text(spec.config, ""))}};
+}
+
 }  // namespace
 
 SweepRunSummary runSweep(const SweepRunOptions& options_in) {
@@ -153,8 +181,15 @@ SweepRunSummary runSweep(const SweepRunOptions& options_in) {
   sweep["parameters"] = json::array();
   for (const experiments::SweepParameter& p : spec.parameters) sweep["parameters"].push_back(p.key);
   for (const experiments::Trial& t : all) sweep["trials"].push_back(trialJson(t));
-  if (const std::optional<json> earlier = readJsonFile(dir / "sweep.json"); earlier && (*earlier)["trials"] != sweep["trials"])
-    throw InputError((dir / "sweep.json").string(), "the folder holds another sweep's trials; use a new --out");
+  sweep["base"] = baseFingerprint(spec);
+  if (const std::optional<json> earlier = readJsonFile(dir / "sweep.json")) {
+    if ((*earlier)["trials"] != sweep["trials"])
+      throw InputError((dir / "sweep.json").string(), "the folder holds another sweep's trials; use a new --out");
+    // The same trials over another base would reuse results that no longer follow from the spec.
+    if (earlier->contains("base") && (*earlier)["base"] != sweep["base"])
+      throw InputError((dir / "sweep.json").string(),
+                       "the folder's trials ran with another base (command, scene or config text, generator); use a new --out");
+  }
   writeJson(dir / "sweep.json", sweep);
 
   const std::vector<experiments::Trial> mine =

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -115,6 +116,27 @@ TEST(Sweep, AnInspectSweepGivesThePlaneAndOneRowPerCandidate) {
   }
   EXPECT_EQ(found.size(), 3u) << "each generated object is one candidate";
   EXPECT_TRUE(test::readCsvTable(dir / "out" / "steps.csv").rows.empty());
+}
+
+TEST(Sweep, AReRunOverAChangedBaseIsRefusedNotMixed) {
+  // The same trials (values, repetitions, seed) over another configuration's text would reuse results
+  // that no longer follow from the spec: the re-run is refused and nothing is run.
+  const fs::path dir = test::scratchFolder("sweep_base");
+  const fs::path config = dir / "config.yaml";
+  test::writeText(config.string(), "explore: {max_pushes: 2}\n");
+  const fs::path spec = dir / "sweep.yaml";
+  test::writeText(spec.string(), "base: {scene: " + test::sourcePath("configs/scenes/tabletop.yaml") + ", config: " +
+                                     config.string() + ", command: inspect}\nparameters: {config.explore.frames: [2]}\nseed: 3\n");
+  const std::string command = "sweep run " + spec.string() + " --out " + (dir / "out").string();
+  ASSERT_EQ(tactex(command).exit_code, 0);
+  CommandResult run = tactex(command);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("1 already done, 0 to run"), std::string::npos) << run.output;
+  test::writeText(config.string(), "explore: {max_pushes: 2}\nperception: {plane: {inlier_threshold: 0.02}}\n");
+  run = tactex(command);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("ran with another base"), std::string::npos) << run.output;
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
 }
 
 TEST(Sweep, ATimedOutTrialIsRecordedAndTheSweepGoesOn) {
