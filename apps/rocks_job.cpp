@@ -28,7 +28,7 @@ std::string RocksOptions::validate() const {
   if (stage != "perception" && stage != "cycle") return "unknown --stage '" + stage + "' (perception, cycle)";
   if (terrains < 1) return "--terrains must be at least 1";
   if (model != "superquadric" && model != "surface") return "unknown --model '" + model + "' (superquadric, surface)";
-  if (fit_error != "paper" && fit_error != "solina-bajcsy" && fit_error != "radial")
+  if (!solvers::superquadricErrorFromString(fit_error))
     return "unknown --fit-error '" + fit_error + "' (paper, solina-bajcsy, radial)";
   if (footprint_stride < 0) return "--footprint-stride must be >= 0 (0: no footprints)";
   return "";
@@ -170,9 +170,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
   experiments::RockCycleSettings settings;
   settings.model = experiments::rockModelFromString(options.model);
   settings.perception.surfaces = settings.model == experiments::RockModel::kSurface;
-  settings.perception.fit.error = options.fit_error == "paper"    ? solvers::SuperquadricError::kPaper
-                                  : options.fit_error == "radial" ? solvers::SuperquadricError::kRadial
-                                                                  : solvers::SuperquadricError::kSolinaBajcsy;
+  settings.perception.fit.error = solvers::superquadricErrorFromString(options.fit_error).value();  // validated
   settings.perception.footprint_stride = options.footprint_stride;
   sim::SimulatedRockSite site(scene);
   settings.grasp.jaw_radius = site.gripper().jaw_radius;

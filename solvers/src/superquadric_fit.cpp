@@ -545,6 +545,12 @@ const char* toString(SuperquadricError error) {
   return "unknown";
 }
 
+std::optional<SuperquadricError> superquadricErrorFromString(const std::string& name) {
+  for (const SuperquadricError e : {SuperquadricError::kPaper, SuperquadricError::kSolinaBajcsy, SuperquadricError::kRadial})
+    if (name == toString(e)) return e;
+  return std::nullopt;
+}
+
 const char* toString(SuperquadricFitStatus status) {
   switch (status) {
     case SuperquadricFitStatus::kOk:

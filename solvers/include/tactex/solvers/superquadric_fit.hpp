@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,8 @@ enum class SuperquadricError {
                  // points close (on the rocks, the footprints), and the fitted extents are not pulled in
 };
 const char* toString(SuperquadricError error);
+/// The inverse of toString ("paper", "solina-bajcsy", "radial"); nullopt for any other name.
+std::optional<SuperquadricError> superquadricErrorFromString(const std::string& name);
 
 struct SuperquadricFitSettings {
   SuperquadricError error = SuperquadricError::kSolinaBajcsy;  // both recover noise-free shapes; with
