@@ -129,7 +129,7 @@ json detectionsJson(const experiments::RockPerceptionResult& result, const exper
     const experiments::DetectionScore& ds = scores.detections[k];
     const solvers::Superquadric& q = d.fit.superquadric;
     const Eigen::AngleAxisd aa(q.T_world_sq.linear());
-    json j = {{"start", {d.start.u, d.start.v}},
+    json j = {{"start", {d.start.u, d.start.v}}, {"start_source", perception::toString(d.start.source)},
               {"contour", {{"status", perception::toString(d.contour.status)}, {"iterations", d.contour.iterations},
                            {"pixels", d.contour.points.size()}}},
               {"region_pixels", std::count(d.region.data.begin(), d.region.data.end(), 1)},
@@ -346,7 +346,9 @@ RocksSummary runTerrain(const RocksOptions& options) {
         {"detections", detections},
         {"features", {{"regions", result.features.regions.size()}, {"shadow_pixels", feature_pixels[0]},
                       {"discontinuity_pixels", feature_pixels[1]}, {"normal_pixels", feature_pixels[2]}}},
-        {"selection", {{"shadows", shadows}, {"starts", result.selection.starts.size()}}},
+        {"selection", {{"shadows", shadows}, {"starts", result.selection.starts.size()},
+                       {"occluding_edge_starts", result.selection.edge_starts},
+                       {"height_peaks", result.selection.peak_regions}, {"height_peak_starts", result.selection.peak_starts}}},
         {"perception_time_split_s", {{"features", result.seconds_features}, {"selection", result.seconds_selection},
                                      {"contours", result.seconds_contours}, {"fits", result.seconds_fits},
                                      {"surfaces", result.seconds_surfaces}}},

@@ -70,7 +70,8 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
                                                                 settings.min_height_above_terrain);
     perception::ContourResult object = d.contour;
     if (settings.trim_to_object) {
-      object.region = perception::objectInRegion(image, d.contour, cut, s, 1, settings.min_height_above_terrain);
+      object.region = perception::objectInRegion(image, d.contour, cut, s, 1, settings.min_height_above_terrain,
+                                               settings.split_touching ? std::optional(settings.basins) : std::nullopt);
       object.points.clear();
       for (int v = 0; v < image.height(); ++v)
         for (int u = 0; u < image.width(); ++u)

@@ -264,28 +264,48 @@ TerrainCut cutAtTerrain(const RangeImage& image, const ContourResult& contour, i
 }
 
 Image<std::uint8_t> objectInRegion(const RangeImage& image, const ContourResult& contour, const TerrainCut& cut,
-                                   const StartPoint& start, int margin, double min_height) {
+                                   const StartPoint& start, int margin, double min_height,
+                                   const std::optional<HeightBasinSettings>& split) {
   if (!cut.has_plane) return contour.region;
   const int W = image.width(), H = image.height();
   const Eigen::Vector3d& c = cut.plane;
   const double nz = Eigen::Vector3d(-c[0], -c[1], 1.0).normalized().z();
-  cv::Mat above(H, W, CV_8U, cv::Scalar(0)), region(H, W, CV_8U, cv::Scalar(0));
+  Image<float> height(W, H, 0.0f);  // m over the terrain plane, along its normal
+  Image<std::uint8_t> above(W, H, 0);
+  cv::Mat region(H, W, CV_8U, cv::Scalar(0));
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) {
       if (!contour.region(u, v)) continue;
       region.at<std::uint8_t>(v, u) = 1;
       const Eigen::Vector3d p = image.point(u, v).cast<double>();
-      if ((p.z() - (c[0] * p.x() + c[1] * p.y() + c[2])) * nz > min_height) above.at<std::uint8_t>(v, u) = 1;
+      height(u, v) = static_cast<float>((p.z() - (c[0] * p.x() + c[1] * p.y() + c[2])) * nz);
+      if (height(u, v) > min_height) above(u, v) = 1;
     }
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(above, labels, stats, centroids, 8, CV_32S);
-  int keep = image.status.contains(start.u, start.v) ? labels.at<int>(start.v, start.u) : 0;
-  if (keep <= 0)
-    for (int l = 1; l < n; ++l)
-      if (keep <= 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(keep, cv::CC_STAT_AREA)) keep = l;
+  // The pieces: 8-connected components of `above`, or its basins between prominent peaks.
+  Image<std::int32_t> labels(W, H, 0);
+  int n = 0;
+  if (split) {
+    HeightBasins basins = splitAtSaddles(height, above, *split);
+    labels = std::move(basins.labels);
+    n = basins.count;
+  } else {
+    cv::Mat above_cv(H, W, CV_8U, above.data.data()), labels_cv;
+    n = cv::connectedComponents(above_cv, labels_cv, 8, CV_32S) - 1;
+    for (int v = 0; v < H; ++v)
+      for (int u = 0; u < W; ++u) labels(u, v) = labels_cv.at<int>(v, u);
+  }
+  int keep = image.status.contains(start.u, start.v) ? labels(start.u, start.v) : 0;
+  if (keep <= 0) {  // the start is on no piece: the largest
+    std::vector<int> area(static_cast<size_t>(n) + 1, 0);
+    for (const std::int32_t l : labels.data) ++area[static_cast<size_t>(l)];
+    for (int l = 1; l <= n; ++l)
+      if (keep <= 0 || area[static_cast<size_t>(l)] > area[static_cast<size_t>(keep)]) keep = l;
+  }
   Image<std::uint8_t> out(W, H, 0);
   if (keep <= 0) return out;
-  cv::Mat object = labels == keep, grown;
+  cv::Mat object(H, W, CV_8U, cv::Scalar(0)), grown;
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) object.at<std::uint8_t>(v, u) = labels(u, v) == keep ? 255 : 0;
   cv::dilate(object, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * margin + 1, 2 * margin + 1)));
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) out(u, v) = grown.at<std::uint8_t>(v, u) && region.at<std::uint8_t>(v, u) ? 1 : 0;

@@ -22,6 +22,11 @@ std::string ObjectSelectionSettings::validate() const {
   if (!(merge_distance >= 0.0)) return "merge_distance must be >= 0";
   if (start_samples < 1 || !(min_start_height >= 0.0)) return "start_samples must be >= 1 and min_start_height >= 0";
   if (!(min_jump > 0.0) || min_edge_pixels < 1) return "min_jump must be positive and min_edge_pixels at least 1";
+  if (peak_window < 3 || peak_window % 2 == 0 || peak_floor_window < 3 || peak_floor_window % 2 == 0)
+    return "peak_window and peak_floor_window must be odd numbers of pixels >= 3";
+  if (!(peak_mask_height > 0.0 && min_peak_height >= peak_mask_height)) return "need 0 < peak_mask_height <= min_peak_height";
+  if (min_peak_pixels < 1) return "min_peak_pixels must be at least 1";
+  if (const std::string p = peak_basins.validate(); !p.empty()) return "peak_basins: " + p;
   return "";
 }
 
@@ -34,6 +39,15 @@ const char* toString(ShadowVerdict verdict) {
     case ShadowVerdict::kTooLarge: return "too_large";
     case ShadowVerdict::kMerged: return "merged";
     case ShadowVerdict::kNoPixelForStart: return "no_pixel_for_start";
+  }
+  return "?";
+}
+
+const char* toString(StartSource source) {
+  switch (source) {
+    case StartSource::kShadow: return "shadow";
+    case StartSource::kOccludingEdge: return "occluding_edge";
+    case StartSource::kHeightPeak: return "height_peak";
   }
   return "?";
 }
@@ -123,8 +137,106 @@ void addEdgeStarts(const RangeImage& image, const RangeSensorGeometry& sensor, c
       return (o.point - s.point).head<2>().norm() < settings.merge_distance;
     });
     if (near) continue;
+    s.source = StartSource::kOccludingEdge;
     out.starts.push_back(s);
     ++out.edge_starts;
+  }
+}
+
+/// Starts at height peaks. The terrain is the grey opening (erosion, then dilation) of the measured
+/// z image by a peak_window square, unmeasured pixels left out of both; the pixels more than
+/// peak_mask_height above it are split at their saddles (splitAtSaddles). A piece whose peak rises
+/// min_peak_height above the median z of the measured pixels within peak_ring pixels around it,
+/// at least min_peak_slope times the horizontal half-extent of its core (its pixels at least half
+/// as high as its peak; the sand's broad crests rise gently),
+/// no higher than max_height over the lowest sand within peak_floor_window pixels,
+/// with min_peak_pixels, a core's extent within the width bounds, clear of the image's edge,
+/// gives S at its peak, unless an earlier start lies on the piece.
+void addPeakStarts(const RangeImage& image, const ObjectSelectionSettings& settings, ObjectSelection& out) {
+  const int W = image.width(), H = image.height();
+  constexpr float kFar = 1e6f;
+  cv::Mat z(H, W, CV_32F), eroded, opened;
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) z.at<float>(v, u) = image.valid(u, v) ? image.point(u, v).z() : kFar;
+  const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(settings.peak_window, settings.peak_window));
+  cv::erode(z, eroded, square, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  eroded.setTo(-kFar, eroded > kFar / 2);  // windows with no measured pixel: left out of the dilation
+  cv::dilate(eroded, opened, square, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  // The lowest sand around, for the height bound: a piece can be the cap of an object wider than
+  // the opening's square (a boulder), whose shadow is too large.
+  cv::Mat floor;
+  cv::erode(z, floor, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(settings.peak_floor_window, settings.peak_floor_window)),
+            cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  Image<float> height(W, H, 0.0f);
+  Image<std::uint8_t> mask(W, H, 0);
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      if (!image.valid(u, v) || !(opened.at<float>(v, u) > -kFar / 2)) continue;
+      height(u, v) = z.at<float>(v, u) - opened.at<float>(v, u);
+      mask(u, v) = height(u, v) > settings.peak_mask_height ? 1 : 0;
+    }
+  const HeightBasins basins = splitAtSaddles(height, mask, settings.peak_basins);
+  struct Piece {
+    int pixels = 0, peak_u = -1, peak_v = -1;
+    float peak = 0.0f;
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;  // m, world xy of the core
+    bool has_start = false, on_border = false;  // on_border: its terrain and opening are cut by the image's edge
+    std::vector<float> ring;  // m, z of the unmasked measured pixels around the piece
+  };
+  std::vector<Piece> pieces(static_cast<size_t>(basins.count));
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const int l = basins.labels(u, v);
+      if (l <= 0) continue;
+      Piece& p = pieces[static_cast<size_t>(l - 1)];
+      ++p.pixels;
+      p.on_border = p.on_border || u == 0 || v == 0 || u == W - 1 || v == H - 1;
+      if (p.peak_u < 0 || height(u, v) > p.peak) p.peak = height(u, v), p.peak_u = u, p.peak_v = v;
+    }
+  // The piece's core, its pixels at least half as high as its peak: a rock on a crest is its core.
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const int l = basins.labels(u, v);
+      if (l <= 0 || height(u, v) < 0.5f * pieces[static_cast<size_t>(l - 1)].peak) continue;
+      Piece& p = pieces[static_cast<size_t>(l - 1)];
+      const Eigen::Vector2d xy = image.point(u, v).head<2>().cast<double>();
+      p.lo = p.lo.cwiseMin(xy), p.hi = p.hi.cwiseMax(xy);
+    }
+  // The terrain right around each piece: a sand crest's piece stands on sand as high as its own edge,
+  // a rock's on the sand at its foot.
+  const int r = settings.peak_ring;
+  std::vector<int> seen;
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      if (!image.valid(u, v) || mask(u, v)) continue;
+      seen.clear();
+      for (int dv = -r; dv <= r; ++dv)
+        for (int du = -r; du <= r; ++du) {
+          if (!basins.labels.contains(u + du, v + dv)) continue;
+          const int l = basins.labels(u + du, v + dv);
+          if (l > 0 && std::find(seen.begin(), seen.end(), l) == seen.end()) seen.push_back(l);
+        }
+      for (const int l : seen) pieces[static_cast<size_t>(l - 1)].ring.push_back(image.point(u, v).z());
+    }
+  for (const StartPoint& s : out.starts)
+    if (const int l = basins.labels(s.u, s.v); l > 0) pieces[static_cast<size_t>(l - 1)].has_start = true;
+  for (Piece& p : pieces) {
+    if (p.pixels < settings.min_peak_pixels || p.ring.empty()) continue;
+    std::nth_element(p.ring.begin(), p.ring.begin() + static_cast<long>(p.ring.size() / 2), p.ring.end());
+    const double relief = static_cast<double>(image.point(p.peak_u, p.peak_v).z() - p.ring[p.ring.size() / 2]);
+    if (relief < settings.min_peak_height) continue;
+    if (static_cast<double>(image.point(p.peak_u, p.peak_v).z() - floor.at<float>(p.peak_v, p.peak_u)) > settings.max_height) continue;
+    const double width = (p.hi - p.lo).maxCoeff();
+    if (width < settings.min_width || width > settings.max_width || p.on_border) continue;
+    if (relief < settings.min_peak_slope * 0.5 * width) continue;  // a broad sand crest, not a rock
+    ++out.peak_regions;
+    if (p.has_start) continue;
+    StartPoint s;
+    s.u = p.peak_u, s.v = p.peak_v;
+    s.point = image.point(s.u, s.v).cast<double>();
+    s.source = StartSource::kHeightPeak;
+    out.starts.push_back(s);
+    ++out.peak_starts;
   }
 }
 
@@ -296,6 +408,7 @@ ObjectSelection selectObjects(const RangeImage& image, const RangeSensorGeometry
     out.starts.push_back(c.start);
   }
   if (settings.occluding_edges) addEdgeStarts(image, sensor, settings, out);
+  if (settings.height_peaks) addPeakStarts(image, settings, out);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -118,5 +118,55 @@ TEST(RockContour, TheTerrainCutKeepsTheRockClosesItsBottomAndTrimsTheRegionToIt)
   EXPECT_GT(static_cast<double>(inter) / uni, 0.85) << inter << " / " << uni;
 }
 
+TEST(RockContour, TheObjectInARegionSpanningTwoTouchingRocksIsTheStartsRock) {
+  // Two 3 cm rocks a fifth buried, side by side, their flanks meeting 11-12 mm above the sand (their
+  // tops at 19 mm); the region takes in both and a ring of sand.
+  test::RockPlacement left, right;
+  left.a = right.a = Eigen::Vector3d(0.015, 0.013, 0.012);
+  left.burial = right.burial = 0.2;
+  left.x = -0.014, right.x = 0.014;
+  const TerrainScene scene = test::flatTerrain({left, right});
+  const sim::RangeSensor sensor(scene);
+  const sim::RangeCapture c = sensor.capture();
+  perception::ContourResult region;
+  region.region = Image<std::uint8_t>(c.image.width(), c.image.height(), 0);
+  const Image<std::uint8_t> both1 = test::nearRock(c.image, c.rock_ids, 1, 3), both2 = test::nearRock(c.image, c.rock_ids, 2, 3);
+  for (size_t i = 0; i < region.region.data.size(); ++i) region.region.data[i] = both1.data[i] || both2.data[i];
+  for (int v = 0; v < c.image.height(); ++v)
+    for (int u = 0; u < c.image.width(); ++u)
+      if (region.region(u, v)) region.points.push_back(c.image.point(u, v).cast<double>());
+  const perception::TerrainCut cut = perception::cutAtTerrain(c.image, region);
+  ASSERT_TRUE(cut.has_plane);
+  const auto iouWith = [&](const Image<std::uint8_t>& object, std::uint16_t id) {
+    int inter = 0, uni = 0;
+    for (size_t i = 0; i < object.data.size(); ++i) {
+      const bool on = c.rock_ids.data[i] == id && c.image.status.data[i] == 0;
+      inter += on && object.data[i], uni += on || object.data[i];
+    }
+    return static_cast<double>(inter) / uni;
+  };
+  const auto shareOf = [&](const Image<std::uint8_t>& object, std::uint16_t id) {  // of rock id's pixels in object
+    int in = 0, all = 0;
+    for (size_t i = 0; i < object.data.size(); ++i)
+      if (c.rock_ids.data[i] == id && c.image.status.data[i] == 0) all++, in += object.data[i] != 0;
+    return static_cast<double>(in) / all;
+  };
+  for (const std::uint16_t id : {std::uint16_t{1}, std::uint16_t{2}}) {
+    // The start: the rock's highest measured pixel.
+    perception::StartPoint s;
+    float top = -1.0f;
+    for (int v = 0; v < c.image.height(); ++v)
+      for (int u = 0; u < c.image.width(); ++u)
+        if (c.rock_ids(u, v) == id && c.image.valid(u, v) && c.image.point(u, v).z() > top) top = c.image.point(u, v).z(), s.u = u, s.v = v;
+    // Connected pieces alone keep both rocks; split at the saddle, the start's rock alone.
+    const Image<std::uint8_t> joined = perception::objectInRegion(c.image, region, cut, s, 1, 0.0015);
+    const Image<std::uint8_t> split = perception::objectInRegion(c.image, region, cut, s, 1, 0.0015, perception::HeightBasinSettings{});
+    const std::uint16_t other = id == 1 ? 2 : 1;
+    EXPECT_GT(shareOf(joined, other), 0.5) << "rock " << id;
+    EXPECT_LT(shareOf(split, other), 0.1) << "rock " << id;
+    EXPECT_GT(iouWith(split, id), 0.8) << "rock " << id;
+  }
+}
+
 }  // namespace
 }  // namespace tactex

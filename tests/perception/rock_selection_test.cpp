@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace tactex {
 namespace {
 
@@ -59,6 +61,40 @@ TEST(RockSelection, PebblesTooSmallAndBouldersTooLargeAreDropped) {
   bool too_large = false;
   for (const perception::ShadowRegion& r : s.shadows) too_large |= r.verdict == perception::ShadowVerdict::kTooLarge;
   EXPECT_TRUE(too_large);
+}
+
+TEST(RockSelection, HeightPeaksFindSmallRocksAndNotTheSandsRelief) {
+  // Small rocks (2-2.4 cm) a quarter buried, whose shadows are a few pixels.
+  std::vector<test::RockPlacement> rocks(3);
+  rocks[0].a = Eigen::Vector3d(0.010, 0.009, 0.008), rocks[0].x = -0.06;
+  rocks[1].a = Eigen::Vector3d(0.012, 0.010, 0.008), rocks[1].x = 0.05, rocks[1].y = 0.04, rocks[1].yaw = 0.8;
+  rocks[2].a = Eigen::Vector3d(0.011, 0.011, 0.009), rocks[2].y = -0.05, rocks[2].yaw = 2.0;
+  for (test::RockPlacement& r : rocks) r.burial = 0.25, r.irregularity = 0.06;
+  // On the default terrain's sand: its relief (1 mm RMS roughness, 5 mm RMS dunes) and range noise.
+  TerrainScene scene = test::flatTerrain(rocks);
+  scene.terrain = TerrainSpec{};  // configs/scenes/rocks.yaml's sand
+  scene.terrain.size = Eigen::Vector2d(0.4, 0.4);
+  scene.heightfield = makeHeightfield(scene.terrain, 3);
+  scene.sensor.noise = RangeSensorSpec{}.noise;
+  for (size_t i = 0; i < rocks.size(); ++i) buryRock(scene.rocks[i], scene.heightfield, rocks[i].x, rocks[i].y, rocks[i].yaw, rocks[i].burial);
+  const sim::RangeSensor sensor(scene);
+  const sim::RangeCapture c = sensor.capture();
+  const perception::ObjectSelection s = perception::selectObjects(c.image, sensor.geometry());
+  // Each rock stands out as one piece of the height map, and nothing else does.
+  EXPECT_EQ(s.peak_regions, 3);
+  for (std::uint16_t id = 1; id <= 3; ++id)
+    EXPECT_TRUE(std::any_of(s.starts.begin(), s.starts.end(), [&](const perception::StartPoint& p) { return c.rock_ids(p.u, p.v) == id; }))
+        << "rock " << id;
+  for (const perception::StartPoint& p : s.starts)
+    if (p.source == perception::StartSource::kHeightPeak) {
+      EXPECT_NE(c.rock_ids(p.u, p.v), 0) << p.u << ", " << p.v;
+    }
+  // The same sand with no rock: no peak at all.
+  TerrainScene empty = scene;
+  empty.rocks.clear();
+  empty.heightfield = makeHeightfield(empty.terrain, 3);
+  const sim::RangeSensor empty_sensor(empty);
+  EXPECT_EQ(perception::selectObjects(empty_sensor.capture().image, empty_sensor.geometry()).peak_regions, 0);
 }
 
 TEST(RockFeatures, DiscontinuitiesGatherAtRockOutlinesNotOnTheSand) {

@@ -35,6 +35,10 @@ struct RockPerceptionSettings {
   int footprint_stride = 8;  // the fit also takes every this-th point's footprint on the terrain (the exposed
                              // part's bottom; 0: none)
   bool trim_to_object = true;
+  // Touching rocks (our addition): the object's pixels above the terrain are split at the saddles
+  // between prominent height peaks, and the start's piece is the detection (perception::splitAtSaddles).
+  bool split_touching = true;
+  perception::HeightBasinSettings basins;
   // Deformable surfaces (Sec. 4): from each detection's points and a band of terrain around it, the
   // feature skeletons' polylines, started at the fitted superquadric's centre.
   bool surfaces = false;

@@ -7,9 +7,11 @@
 
 #include <tactex/models/range_image.hpp>
 #include <tactex/models/terrain.hpp>
+#include <tactex/perception/height_basins.hpp>
 #include <tactex/perception/rock_features.hpp>
 #include <tactex/perception/rock_selection.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,9 +66,12 @@ TerrainCut cutAtTerrain(const RangeImage& image, const ContourResult& contour, i
 /// The object within a contour's region: the region's pixels standing above the terrain cut's plane
 /// (`cut.above`'s pixels), the connected piece holding `start` (or the largest when the start is
 /// not in one), grown back by `margin` pixels within the region to take in the object's foot. The
-/// region unchanged when the cut has no plane.
+/// region unchanged when the cut has no plane. With `split`, the pixels above the plane are first
+/// divided at the saddles between prominent peaks of their height over it (splitAtSaddles): a
+/// touching neighbour the contour took in is its own piece, and the piece holding `start` is kept.
 Image<std::uint8_t> objectInRegion(const RangeImage& image, const ContourResult& contour, const TerrainCut& cut,
-                                   const StartPoint& start, int margin = 1, double min_height = 0.003);
+                                   const StartPoint& start, int margin = 1, double min_height = 0.003,
+                                   const std::optional<HeightBasinSettings>& split = std::nullopt);
 
 /// Grows a contour from `start` over `image`'s features (the sensor model gives the pixel size and
 /// the light's direction for the ordering constraint).

@@ -7,6 +7,7 @@
 
 #include <tactex/models/range_image.hpp>
 #include <tactex/models/terrain.hpp>
+#include <tactex/perception/height_basins.hpp>
 
 #include <string>
 #include <vector>
@@ -30,6 +31,20 @@ struct ObjectSelectionSettings {
   bool occluding_edges = true;
   double min_jump = 0.008;          // m, range step between 4-neighbours that makes an occluding edge
   int min_edge_pixels = 3;
+  // Height peaks (our addition, rocks.md): a small rock whose shadow and occluding edge are a few
+  // pixels stands out of the terrain all the same. The terrain under it is the grey opening of the
+  // z image; what rises above it, split at saddles, is one candidate per peak, S at the peak. Their
+  // starts come last and are dropped when an earlier start lies on the same piece.
+  bool height_peaks = true;
+  int peak_window = 31;              // pixels, the opening's square: wider than the rocks it should find (~6 cm)
+  double peak_mask_height = 0.003;   // m above the opened terrain: the pieces
+  double min_peak_height = 0.007;    // m: a piece's peak stands this high over the sand around it
+  int peak_ring = 2;                 // pixels: that sand, the measured pixels this close to the piece
+  double min_peak_slope = 0.5;       // that height over half the horizontal extent of the piece's core, its
+                                     //   part at least half as high as its peak (crests rise gently)
+  int peak_floor_window = 101;       // pixels (~20 cm): the peak stands at most max_height over the lowest sand this near
+  int min_peak_pixels = 8;
+  HeightBasinSettings peak_basins;
 
   std::string validate() const;
 };
@@ -46,15 +61,20 @@ struct ShadowRegion {
   ShadowVerdict verdict = ShadowVerdict::kKept;
 };
 
+enum class StartSource { kShadow, kOccludingEdge, kHeightPeak };
+const char* toString(StartSource source);
+
 struct StartPoint {
   int u = 0, v = 0;                 // pixel of S
   Vec3 point{0, 0, 0};              // m, world: the measured point at that pixel
-  int shadow = -1;                  // index into ObjectSelection::shadows; -1 for an occluding edge's start
+  int shadow = -1;                  // index into ObjectSelection::shadows; -1 for the other sources
+  StartSource source = StartSource::kShadow;
 };
 
 struct ObjectSelection {
   std::vector<ShadowRegion> shadows;
   int edge_regions = 0, edge_starts = 0;  // occluding-edge regions found, and starts they added
+  int peak_regions = 0, peak_starts = 0;  // height peaks found, and starts they added
   std::vector<StartPoint> starts;
   double seconds = 0.0;
 };
