@@ -25,7 +25,8 @@ std::string ObjectSelectionSettings::validate() const {
   if (peak_window < 3 || peak_window % 2 == 0 || peak_floor_window < 3 || peak_floor_window % 2 == 0)
     return "peak_window and peak_floor_window must be odd numbers of pixels >= 3";
   if (!(peak_mask_height > 0.0 && min_peak_height >= peak_mask_height)) return "need 0 < peak_mask_height <= min_peak_height";
-  if (min_peak_pixels < 1) return "min_peak_pixels must be at least 1";
+  if (min_peak_pixels < 1 || peak_ring < 1) return "min_peak_pixels and peak_ring must be at least 1";
+  if (!(min_peak_slope >= 0.0)) return "min_peak_slope must be >= 0";
   if (const std::string p = peak_basins.validate(); !p.empty()) return "peak_basins: " + p;
   return "";
 }
