@@ -26,7 +26,8 @@ std::string SceneTrackerSettings::validate() const {
   if (min_component_pixels < 1) return "min_component_pixels must be >= 1";
   if (!(max_free_space > 0.0) || !(free_space_margin >= 0.0) || !(free_space_lateral >= 0.0) || free_space_min_points < 1)
     return "max_free_space must be positive, free_space_margin >= 0 and free_space_min_points >= 1";
-  if (!(relocalize_max_free_space >= 0.0)) return "relocalize_max_free_space must be >= 0";
+  if (!(relocalize_max_free_space >= 0.0) || !(relocalize_tie_free_space >= 0.0))
+    return "relocalize_max_free_space and relocalize_tie_free_space must be >= 0";
   if (!(model_support_margin >= 0.0)) return "model_support_margin must be >= 0";
   if (!(split_distance > 0.0)) return "split_distance must be positive";
   if (!(split_min_explained >= 0.0 && split_min_explained <= 1.0 && split_min_gain >= 0.0))
@@ -752,8 +753,10 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
 /// The whole model (as it stood in state n) registered to the view Q, from `estimate`, identity and
 /// the estimate turned by a quarter and a half about the support's normal (a box's symmetric flips
 /// match its change sets), and, when `plus` (pixels of Q where something appeared) is not empty,
-/// every 30 degrees about the normal moved onto their centroid; the hypothesis the view contradicts
-/// least is kept when it passes the free-space test (relocalize_max_free_space) and the tilt test.
+/// every 30 degrees about the normal moved onto their centroid. Of the hypotheses that pass the
+/// free-space test (relocalize_max_free_space) and the tilt test, those within
+/// relocalize_tie_free_space of the least contradicted one are alike to the view; the smallest turn
+/// among them is kept.
 SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, int n, const Observation& Q,
                                                       const std::vector<std::uint8_t>& use_Q,
                                                       const std::vector<std::uint32_t>& plus,
@@ -792,7 +795,10 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
     appeared /= static_cast<double>(count);
     for (int k = 0; k < 12; ++k) hypotheses.push_back(turned(Isometry3::Identity(), k * M_PI / 6.0, appeared));
   }
-  double best = settings_.relocalize_max_free_space;
+  // Every hypothesis the view accepts, then the least contradicted; of those it cannot tell from that
+  // one, the smallest turn (a symmetric body matches at any angle: the motion that explains the view
+  // with the least rotation is the likeliest push).
+  std::vector<Relocalization> accepted;
   for (const Isometry3& h : hypotheses) {
     bool ok = false;
     const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, settings_.tracking, support_normal, ok);
@@ -802,15 +808,24 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
     for (const Eigen::Vector3f& p : points) candidate_points.push_back(T * p);
     const double fs = freeSpaceFraction(candidate_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
     const double tilt = std::acos(std::clamp((r.T_target_source.linear() * up).dot(up), -1.0, 1.0)) * 180.0 / M_PI;
-    if (fs <= best && tilt <= settings_.max_tilt_deg) {
-      best = fs;
-      out.ok = true;
-      out.registration = r;
-      out.free_space = fs;
-      out.tilt_deg = tilt;
-    }
+    if (fs <= settings_.relocalize_max_free_space && tilt <= settings_.max_tilt_deg) accepted.push_back({true, r, fs, tilt});
   }
+  std::vector<RelocalizationHypothesis> alike;
+  for (const Relocalization& a : accepted)
+    alike.push_back({a.free_space, Eigen::AngleAxisd(a.registration.T_target_source.linear()).angle()});
+  if (const int k = pickRelocalization(alike, settings_.relocalize_tie_free_space); k >= 0) out = accepted[static_cast<size_t>(k)];
   return out;
+}
+
+int pickRelocalization(const std::vector<RelocalizationHypothesis>& accepted, double tie_free_space) {
+  if (accepted.empty()) return -1;
+  double least = accepted.front().free_space;
+  for (const RelocalizationHypothesis& h : accepted) least = std::min(least, h.free_space);
+  int best = -1;
+  for (size_t k = 0; k < accepted.size(); ++k)
+    if (accepted[k].free_space <= least + tie_free_space && (best < 0 || accepted[k].turn < accepted[static_cast<size_t>(best)].turn))
+      best = static_cast<int>(k);
+  return best;
 }
 
 /// Nothing moved although the robot pushed at `pushed`: the object there is not movable (thesis

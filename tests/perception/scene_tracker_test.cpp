@@ -380,6 +380,45 @@ Observation blank(const PinholeCamera& camera, int state) {
   return observe({&f}, camera, state);
 }
 
+TEST(SceneTracker, RelocalizationKeepsTheSmallestTurnAmongHypothesesTheViewCannotTellApart) {
+  // As for the exploration's mug (tabletop seed 0, its last push): the hypothesis kept before this
+  // rule saw through 0.008 % of the model and turned it by 52 deg, where the push turned it by 2.
+  const std::vector<RelocalizationHypothesis> h = {{0.0001, 52.0 * kDeg}, {0.004, 2.0 * kDeg}, {0.02, 0.0}, {0.006, 31.0 * kDeg}};
+  EXPECT_EQ(pickRelocalization(h, 0.01), 1);   // within 1 % of the least: 52, 2 and 31 deg; 2 is kept
+  EXPECT_EQ(pickRelocalization(h, 0.001), 0);  // only the least contradicted one is alike
+  EXPECT_EQ(pickRelocalization(h, 0.0), 0);
+  EXPECT_EQ(pickRelocalization(h, 1.0), 2);    // everything alike: no turn
+  EXPECT_EQ(pickRelocalization({}, 0.01), -1);
+}
+
+TEST(SceneTracker, ARelocalizedCylinderMovesWithoutTurning) {
+  // A cylinder's turn about its axis is invisible: every relocalization hypothesis explains the view
+  // alike. Tracking is made to fail (an inverse check no motion passes), so each push after the first
+  // is recovered by relocalization; its motion must be the push's (no turn), not an arbitrary one.
+  Scene scene = test::singleBoxScene(kBox);
+  SceneObject& can = scene.objects[0];
+  can.shape.type = ShapeSpec::Type::kCylinder;
+  can.shape.radius = 0.04, can.shape.height = 0.11;
+  can.mesh = makeCylinder(can.shape.radius, can.shape.height);
+  can.T_world_object = fromPose2(can.rest, restingHeight(can.mesh, 0.0));
+  scene.sensor.noise = SensorSpec::Noise::kKinect;
+  World world(scene);
+  SceneTrackerSettings settings;
+  settings.tracking.max_inverse_displacement = 1e-9;
+  SceneTracker tracker(world.camera(), settings);
+  tracker.start(world.observe());
+  int relocalized = 0;
+  for (int push = 0; push < 6; ++push) {
+    world.push(0, push % 2 ? 0.0 : (push < 3 ? 0.03 : -0.03), push % 2 ? 0.03 : 0.0, 0.0);
+    const StepReport r = tracker.step(world.observe());
+    ASSERT_EQ(r.outcome, StepOutcome::kMoved) << describe(r);
+    if (!r.relocalized) continue;
+    ++relocalized;
+    EXPECT_LT(Eigen::AngleAxisd(r.tracking.T_motion.linear()).angle() / kDeg, 5.0) << "push " << push << ": " << describe(r);
+  }
+  EXPECT_GE(relocalized, 4);
+}
+
 TEST(SceneTracker, EmptyAndAllInvalidViewsDoNotCrash) {
   const Scene scene = test::singleBoxScene(kBox);
   {

@@ -64,7 +64,10 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   bool relocalize = true;  // an inconsistent or unconverged motion is recovered, when it can be, by
                            // registering the whole model to the new view (see SceneTracker::step) ...
   double relocalize_max_free_space = 0.03;  // ... accepted when the view sees through at most this
-                                            // fraction of the model
+                                            // fraction of the model; ...
+  double relocalize_tie_free_space = 0.01;  // ... of the hypotheses within this fraction of the least
+                                            // contradicted one (the view cannot tell them apart: a
+                                            // near-symmetric mug), the smallest turn is kept
   std::string validate() const;
 };
 
@@ -73,6 +76,15 @@ enum class StepOutcome {
   kNothingMoved,   // no change set: a pushed object is marked not movable
 };
 const char* toString(StepOutcome outcome);
+
+/// A registration of the whole model that the view accepts (relocalization, see SceneTracker::step).
+struct RelocalizationHypothesis {
+  double free_space = 0.0;  // fraction of the model the view sees through
+  double turn = 0.0;        // rad, the rotation angle of its motion
+};
+/// The hypothesis relocalization keeps: of those within `tie_free_space` of the least contradicted
+/// one (alike to the view), the smallest turn; -1 when there is none.
+int pickRelocalization(const std::vector<RelocalizationHypothesis>& accepted, double tie_free_space);
 
 struct StepReport {
   int from_state = 0;                 // transition from_state -> from_state + 1
