@@ -349,6 +349,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
         {"selection", {{"shadows", shadows}, {"starts", result.selection.starts.size()},
                        {"occluding_edge_starts", result.selection.edge_starts},
                        {"height_peaks", result.selection.peak_regions}, {"height_peak_starts", result.selection.peak_starts}}},
+        {"contours_recentred", result.recentred},
         {"perception_time_split_s", {{"features", result.seconds_features}, {"selection", result.seconds_selection},
                                      {"contours", result.seconds_contours}, {"fits", result.seconds_fits},
                                      {"surfaces", result.seconds_surfaces}}},

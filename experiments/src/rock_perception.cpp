@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 namespace tactex::experiments {
 
@@ -22,6 +24,23 @@ std::vector<Vec3> exposedPart(const Rock& rock, const Heightfield& sand) {
     if (p.z() > sand.height(p.x(), p.y())) out.push_back(p);
   }
   return out;
+}
+
+/// The region's pixel nearest its centroid; nullopt for an empty region.
+std::optional<Eigen::Vector2i> centrePixel(const Image<std::uint8_t>& region) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int count = 0;
+  for (int v = 0; v < region.height; ++v)
+    for (int u = 0; u < region.width; ++u)
+      if (region(u, v)) sum += Eigen::Vector2d(u, v), ++count;
+  if (count == 0) return std::nullopt;
+  const Eigen::Vector2d mean = sum / count;
+  std::optional<Eigen::Vector2i> best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < region.height; ++v)
+    for (int u = 0; u < region.width; ++u)
+      if (const double d2 = (Eigen::Vector2d(u, v) - mean).squaredNorm(); region(u, v) && d2 < best_d2) best_d2 = d2, best = Eigen::Vector2i(u, v);
+  return best;
 }
 
 /// The measured points of a region and of a `ring`-pixel band of terrain around it.
@@ -56,6 +75,20 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
     r.skeleton = perception::skeletonizeFeatures(image, r.features, settings.skeleton);
     r.seconds_surfaces += since(t);
   }
+  // The detection within a contour: its region cut at the terrain around it, the piece standing above
+  // it that holds the start (the sand and any neighbour the contour took in at its edge left out).
+  const auto objectOf = [&](const perception::ContourResult& contour, const perception::StartPoint& start) {
+    perception::ContourResult object = contour;
+    if (!settings.trim_to_object) return object;
+    const perception::TerrainCut cut = perception::cutAtTerrain(image, contour, settings.terrain_ring, settings.min_height_above_terrain);
+    object.region = perception::objectInRegion(image, contour, cut, start, 1, settings.min_height_above_terrain,
+                                               settings.split_touching ? std::optional(settings.basins) : std::nullopt);
+    object.points.clear();
+    for (int v = 0; v < image.height(); ++v)
+      for (int u = 0; u < image.width(); ++u)
+        if (object.region(u, v)) object.points.push_back(image.point(u, v).cast<double>());
+    return object;
+  };
   for (const perception::StartPoint& s : r.selection.starts) {
     RockDetection d;
     d.start = s;
@@ -64,18 +97,26 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
     r.seconds_contours += since(t);
     if (d.contour.points.size() < static_cast<size_t>(settings.min_region_points)) continue;
     t = std::chrono::steady_clock::now();
-    // The detection: the contour's region cut at the terrain around it, the piece standing above it
-    // that holds the start (the sand and any neighbour the contour took in at its edge left out).
-    const perception::TerrainCut cut = perception::cutAtTerrain(image, d.contour, settings.terrain_ring,
-                                                                settings.min_height_above_terrain);
-    perception::ContourResult object = d.contour;
-    if (settings.trim_to_object) {
-      object.region = perception::objectInRegion(image, d.contour, cut, s, 1, settings.min_height_above_terrain,
-                                               settings.split_touching ? std::optional(settings.basins) : std::nullopt);
-      object.points.clear();
-      for (int v = 0; v < image.height(); ++v)
-        for (int u = 0; u < image.width(); ++u)
-          if (object.region(u, v)) object.points.push_back(image.point(u, v).cast<double>());
+    perception::ContourResult object = objectOf(d.contour, s);
+    // Grown again from the object's centre (our addition): S lies D from the shadow's foot, off the
+    // centre, and the centre force holds the contour within about R_max of S, short of a large rock's
+    // far side. The second object is kept when it holds S and is larger.
+    const std::optional<Eigen::Vector2i> centre = settings.recentre ? centrePixel(object.region) : std::nullopt;
+    if (centre && std::hypot(centre->x() - s.u, centre->y() - s.v) >= settings.recentre_min_pixels) {
+      perception::StartPoint c = s;
+      c.u = centre->x(), c.v = centre->y();
+      c.point = image.point(c.u, c.v).cast<double>();
+      const auto t_regrow = std::chrono::steady_clock::now();
+      perception::ContourResult regrown = perception::growContour(image, r.features, sensor, c, settings.contour);
+      r.seconds_contours += since(t_regrow);
+      if (regrown.points.size() >= static_cast<size_t>(settings.min_region_points)) {
+        perception::ContourResult object_regrown = objectOf(regrown, c);
+        if (object_regrown.region(s.u, s.v) && object_regrown.points.size() > object.points.size()) {
+          d.contour = std::move(regrown);
+          object = std::move(object_regrown);
+          ++r.recentred;
+        }
+      }
     }
     d.region = object.region;
     // One object found twice: each start lies in the other's region, or the regions overlap by half
@@ -98,7 +139,7 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
     // The superquadric describes the object's exposed part: its measured points above the terrain,
     // closed below by their footprint on it (every footprint_stride-th one: the bottom is a plane).
     const perception::TerrainCut object_cut =
-        settings.trim_to_object ? perception::cutAtTerrain(image, object, settings.terrain_ring, settings.min_height_above_terrain) : cut;
+        perception::cutAtTerrain(image, object, settings.terrain_ring, settings.min_height_above_terrain);
     std::vector<Vec3> points = object_cut.above;
     if (settings.footprint_stride > 0)
       for (size_t i = 0; i < object_cut.footprint.size(); i += static_cast<size_t>(settings.footprint_stride))

@@ -39,6 +39,10 @@ struct RockPerceptionSettings {
   // between prominent height peaks, and the start's piece is the detection (perception::splitAtSaddles).
   bool split_touching = true;
   perception::HeightBasinSettings basins;
+  // Re-centred contours (our addition): a contour is grown again from its object's centre pixel when
+  // that lies this far from S, and the second object kept when it holds S and is larger.
+  bool recentre = true;
+  int recentre_min_pixels = 4;  // pixels
   // Deformable surfaces (Sec. 4): from each detection's points and a band of terrain around it, the
   // feature skeletons' polylines, started at the fitted superquadric's centre.
   bool surfaces = false;
@@ -61,6 +65,7 @@ struct RockPerceptionResult {
   perception::FeatureSkeleton skeleton;  // computed with settings.surfaces
   std::vector<RockDetection> detections;
   int duplicates = 0;  // detections dropped as an earlier one's object: each start inside the other's region
+  int recentred = 0;   // detections whose contour was grown again from their object's centre
   double seconds_features = 0.0, seconds_selection = 0.0, seconds_contours = 0.0, seconds_fits = 0.0, seconds_surfaces = 0.0;
 };
 
