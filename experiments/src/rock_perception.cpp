@@ -61,6 +61,30 @@ std::vector<Vec3> surfacePoints(const RangeImage& image, const Image<std::uint8_
 
 }  // namespace
 
+perception::ContourResult objectInContour(const RangeImage& image, const perception::ContourResult& contour,
+                                          const perception::StartPoint& start, const RockPerceptionSettings& settings) {
+  perception::ContourResult object = contour;
+  if (!settings.trim_to_object) return object;
+  const auto split = settings.split_touching ? std::optional(settings.basins) : std::nullopt;
+  for (int cut_round = 0; cut_round <= settings.terrain_refits; ++cut_round) {
+    // Refits take their band within the contour's region only: the sand it took in. Outside it may
+    // lie the rest of an object the contour cut short.
+    const perception::TerrainCut cut = perception::cutAtTerrain(image, object, settings.terrain_ring, settings.min_height_above_terrain,
+                                                                cut_round > 0 ? &contour.region : nullptr);
+    if (!cut.has_plane && cut_round > 0) break;
+    const Image<std::uint8_t> piece = perception::objectInRegion(image, object, cut, start, 1, settings.min_height_above_terrain, split);
+    size_t pixels = 0;
+    for (const std::uint8_t p : piece.data) pixels += p != 0;
+    if (cut_round > 0 && (piece.data == object.region.data || pixels < static_cast<size_t>(settings.min_region_points))) break;
+    object.region = piece;
+    object.points.clear();
+    for (int v = 0; v < image.height(); ++v)
+      for (int u = 0; u < image.width(); ++u)
+        if (object.region(u, v)) object.points.push_back(image.point(u, v).cast<double>());
+  }
+  return object;
+}
+
 RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeometry& sensor,
                                    const RockPerceptionSettings& settings) {
   RockPerceptionResult r;
@@ -75,20 +99,6 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
     r.skeleton = perception::skeletonizeFeatures(image, r.features, settings.skeleton);
     r.seconds_surfaces += since(t);
   }
-  // The detection within a contour: its region cut at the terrain around it, the piece standing above
-  // it that holds the start (the sand and any neighbour the contour took in at its edge left out).
-  const auto objectOf = [&](const perception::ContourResult& contour, const perception::StartPoint& start) {
-    perception::ContourResult object = contour;
-    if (!settings.trim_to_object) return object;
-    const perception::TerrainCut cut = perception::cutAtTerrain(image, contour, settings.terrain_ring, settings.min_height_above_terrain);
-    object.region = perception::objectInRegion(image, contour, cut, start, 1, settings.min_height_above_terrain,
-                                               settings.split_touching ? std::optional(settings.basins) : std::nullopt);
-    object.points.clear();
-    for (int v = 0; v < image.height(); ++v)
-      for (int u = 0; u < image.width(); ++u)
-        if (object.region(u, v)) object.points.push_back(image.point(u, v).cast<double>());
-    return object;
-  };
   for (const perception::StartPoint& s : r.selection.starts) {
     RockDetection d;
     d.start = s;
@@ -97,7 +107,7 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
     r.seconds_contours += since(t);
     if (d.contour.points.size() < static_cast<size_t>(settings.min_region_points)) continue;
     t = std::chrono::steady_clock::now();
-    perception::ContourResult object = objectOf(d.contour, s);
+    perception::ContourResult object = objectInContour(image, d.contour, s, settings);
     // Grown again from the object's centre (our addition): S lies D from the shadow's foot, off the
     // centre, and the centre force holds the contour within about R_max of S, short of a large rock's
     // far side. The second object is kept when it holds S and is larger.
@@ -110,7 +120,7 @@ RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeo
       perception::ContourResult regrown = perception::growContour(image, r.features, sensor, c, settings.contour);
       r.seconds_contours += since(t_regrow);
       if (regrown.points.size() >= static_cast<size_t>(settings.min_region_points)) {
-        perception::ContourResult object_regrown = objectOf(regrown, c);
+        perception::ContourResult object_regrown = objectInContour(image, regrown, c, settings);
         if (object_regrown.region(s.u, s.v) && object_regrown.points.size() > object.points.size()) {
           d.contour = std::move(regrown);
           object = std::move(object_regrown);

@@ -214,9 +214,11 @@ ContourResult growContour(const RangeImage& image, const RockFeatures& features,
   return out;
 }
 
-TerrainCut cutAtTerrain(const RangeImage& image, const ContourResult& contour, int ring, double min_height) {
+TerrainCut cutAtTerrain(const RangeImage& image, const ContourResult& contour, int ring, double min_height,
+                        const Image<std::uint8_t>* band_within) {
   const int W = image.width(), H = image.height();
   if (!contour.region.sameSize(W, H)) throw std::invalid_argument("cutAtTerrain: region and image differ in size");
+  if (band_within && !band_within->sameSize(W, H)) throw std::invalid_argument("cutAtTerrain: band_within and image differ in size");
   TerrainCut cut;
   cv::Mat region(H, W, CV_8U), band;
   for (int v = 0; v < H; ++v)
@@ -225,7 +227,7 @@ TerrainCut cutAtTerrain(const RangeImage& image, const ContourResult& contour, i
   std::vector<Eigen::Vector3d> ground;
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u)
-      if (band.at<std::uint8_t>(v, u) && !region.at<std::uint8_t>(v, u) && image.valid(u, v))
+      if (band.at<std::uint8_t>(v, u) && !region.at<std::uint8_t>(v, u) && image.valid(u, v) && (!band_within || (*band_within)(u, v)))
         ground.push_back(image.point(u, v).cast<double>());
   if (ground.size() < 10) {
     cut.above = contour.points;

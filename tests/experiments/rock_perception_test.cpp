@@ -41,5 +41,54 @@ TEST(RockPerception, ALargeRocksContourGrownAgainFromItsCentreCoversIt) {
   EXPECT_GE(recentred, 1);
 }
 
+TEST(RockPerception, ASmallRocksObjectIsCutAgainAtTheSandAroundIt) {
+  // A 2.4 cm rock on the default terrain's dunes, inside a contour that took in a 10-pixel ring of
+  // sand: the plane fitted to the contour's band can lie off the sand at the rock (then sand stands
+  // above it and joins the object); refitted around the first piece, it lies nearer. The refits never
+  // make the object worse, and help where the first plane was off.
+  int improved = 0, cases = 0;
+  for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    test::RockPlacement p;
+    p.a = Eigen::Vector3d(0.012, 0.011, 0.009);
+    p.burial = 0.2;
+    TerrainScene scene = test::flatTerrain({p}, seed);
+    scene.terrain = TerrainSpec{};  // configs/scenes/rocks.yaml's sand: dunes of 5 mm RMS over 20 cm, 1 mm roughness
+    scene.terrain.size = Eigen::Vector2d(0.4, 0.4);
+    scene.heightfield = makeHeightfield(scene.terrain, seed);
+    buryRock(scene.rocks[0], scene.heightfield, p.x, p.y, p.yaw, p.burial);
+    sim::SimulatedRockSite site(scene);
+    const RangeImage image = site.capture();
+    const Image<std::uint16_t>& ids = site.lastRockIds();
+    perception::ContourResult wide;
+    wide.status = perception::ContourStatus::kOk;
+    wide.region = test::nearRock(image, ids, 1, 10);
+    for (int v = 0; v < image.height(); ++v)
+      for (int u = 0; u < image.width(); ++u)
+        if (wide.region(u, v)) wide.points.push_back(image.point(u, v).cast<double>());
+    perception::StartPoint s;  // the rock's highest measured pixel
+    float top = -1.0f;
+    for (int v = 0; v < image.height(); ++v)
+      for (int u = 0; u < image.width(); ++u)
+        if (ids(u, v) == 1 && image.valid(u, v) && image.point(u, v).z() > top) top = image.point(u, v).z(), s.u = u, s.v = v;
+    const auto iou = [&](const Image<std::uint8_t>& region) {
+      int inter = 0, uni = 0;
+      for (size_t i = 0; i < region.data.size(); ++i) {
+        const bool on = ids.data[i] == 1 && image.valid(static_cast<int>(i) % image.width(), static_cast<int>(i) / image.width());
+        inter += on && region.data[i], uni += on || region.data[i];
+      }
+      return static_cast<double>(inter) / uni;
+    };
+    RockPerceptionSettings once;
+    once.terrain_refits = 0;
+    const double before = iou(objectInContour(image, wide, s, once).region), after = iou(objectInContour(image, wide, s).region);
+    std::printf("seed %d: object IoU %.3f with the contour's plane, %.3f refitted\n", static_cast<int>(seed), before, after);
+    EXPECT_GE(after, before - 0.02) << seed;
+    improved += after > before + 0.05;
+    ++cases;
+  }
+  EXPECT_EQ(cases, 4);
+  EXPECT_GE(improved, 1);
+}
+
 }  // namespace
 }  // namespace tactex::experiments

@@ -31,6 +31,8 @@ struct RockPerceptionSettings {
   }();
   int min_region_points = 30;  // contours enclosing fewer measured points are dropped, not fitted
   int terrain_ring = 4;                   // pixels: the band outside a contour the local terrain is fitted to
+  int terrain_refits = 3;  // the plane refitted to the band around the object and the object cut again,
+                           // until it stops changing, at most this many times (0: the contour's band only)
   double min_height_above_terrain = 0.0015;  // m: the fit takes the region's points higher than this
   int footprint_stride = 8;  // the fit also takes every this-th point's footprint on the terrain (the exposed
                              // part's bottom; 0: none)
@@ -71,6 +73,16 @@ struct RockPerceptionResult {
 
 RockPerceptionResult perceiveRocks(const RangeImage& image, const RangeSensorGeometry& sensor,
                                    const RockPerceptionSettings& settings = {});
+
+/// The detection within a contour (settings.trim_to_object; else the contour unchanged): its region
+/// cut at the terrain plane fitted around it (perception::cutAtTerrain), the piece standing above it
+/// that holds `start` (perception::objectInRegion, split at saddles with settings.split_touching).
+/// The plane is then refitted to the band around that piece within the contour's region (the sand
+/// the contour took in, nearer the object than the contour's own band on undulating sand), and the
+/// piece cut again, until it stops changing (at most settings.terrain_refits times; a band of fewer
+/// than 10 points ends the refits, and a cut that leaves fewer than min_region_points is not taken).
+perception::ContourResult objectInContour(const RangeImage& image, const perception::ContourResult& contour,
+                                          const perception::StartPoint& start, const RockPerceptionSettings& settings = {});
 
 // ---- Scoring (ground truth) ---------------------------------------------------------------------
 

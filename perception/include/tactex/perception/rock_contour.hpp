@@ -61,7 +61,10 @@ struct TerrainCut {
   Eigen::Vector3d plane{0, 0, 0};  // c0, c1, c2
   bool has_plane = false;          // false: the band had fewer than 10 points; `above` is the region
 };
-TerrainCut cutAtTerrain(const RangeImage& image, const ContourResult& contour, int ring = 4, double min_height = 0.003);
+/// With `band_within`, the band is also restricted to its non-zero pixels (a refit inside an earlier,
+/// larger region: only the sand that region took in).
+TerrainCut cutAtTerrain(const RangeImage& image, const ContourResult& contour, int ring = 4, double min_height = 0.003,
+                        const Image<std::uint8_t>* band_within = nullptr);
 
 /// The object within a contour's region: the region's pixels standing above the terrain cut's plane
 /// (`cut.above`'s pixels), the connected piece holding `start` (or the largest when the start is
