@@ -225,6 +225,31 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
         size_t covered = 0;
         for (const Eigen::Vector3f& p : exposed) covered += near_model.find(p, static_cast<float>(kCompletenessDistance), hit);
         score.completeness = exposed.empty() ? NAN : static_cast<double>(covered) / static_cast<double>(exposed.size());
+        // The bound any model of this run could reach: the completeness, by the same rule, of an
+        // oracle model holding every reliable depth point on the object's true mask in every state,
+        // placed by the true poses (perfect segmentation and tracking).
+        if (truth.masks) {
+          std::vector<Eigen::Vector3f> oracle;
+          for (int s2 = 0; s2 < states; ++s2) {
+            const std::optional<Isometry3> T_s = truePose(matched->id, s2);
+            if (!T_s) continue;
+            const perception::Observation& view = tracker.observations()[static_cast<size_t>(s2)];
+            const Image<std::uint16_t>& ids = truth.instance[static_cast<size_t>(s2)];
+            if (!ids.sameSize(view.width(), view.height())) continue;
+            const Eigen::Isometry3f T_last_camera = (*T_true * T_s->inverse() * T_wc).cast<float>();  // camera of s2 -> world at `last`
+            for (int v = 0; v < view.height(); ++v)
+              for (int u = 0; u < view.width(); ++u) {
+                const Eigen::Vector3f& q = view.cloud.points[static_cast<size_t>(v) * static_cast<size_t>(view.width()) + static_cast<size_t>(u)];
+                if (ids(u, v) == matched->mask_value && q.allFinite()) oracle.push_back(T_last_camera * q);
+              }
+          }
+          if (!oracle.empty() && !exposed.empty()) {
+            const solvers::NearestNeighborTarget near_oracle(std::move(oracle), {}, static_cast<float>(kCompletenessDistance));
+            size_t reachable = 0;
+            for (const Eigen::Vector3f& p : exposed) reachable += near_oracle.find(p, static_cast<float>(kCompletenessDistance), hit);
+            mj["completeness_oracle"] = static_cast<double>(reachable) / static_cast<double>(exposed.size());
+          }
+        }
         mj["chamfer_mean_m"] = score.chamfer_mean_m;
         mj["chamfer_p95_m"] = score.chamfer_p95_m;
         mj["completeness"] = number(score.completeness);

@@ -66,6 +66,10 @@ TEST(Explore, ATinySceneIsExploredEndToEnd) {
   EXPECT_LE(box["segmentation"]["false_positive_rate"].get<double>(), 0.1);
   EXPECT_LE(box["model"]["chamfer_mean_m"].get<double>(), 0.003);
   EXPECT_GE(box["model"]["completeness"].get<double>(), 0.4);
+  // The oracle model (every depth pixel on the true mask, true poses) reaches about what the
+  // explored model does on a box (0.90 and 0.90 measured).
+  ASSERT_TRUE(box["model"]["completeness_oracle"].is_number()) << box["model"].dump();
+  EXPECT_NEAR(box["model"]["completeness_oracle"].get<double>(), box["model"]["completeness"].get<double>(), 0.1);
   ASSERT_TRUE(s["push_error"]["translate_median_m"].is_number());
   EXPECT_LE(s["push_error"]["translate_median_m"].get<double>(), 0.02);
   EXPECT_LE(s["tracking_error"]["median_trans_m"].get<double>(), 0.005);
