@@ -221,13 +221,18 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
         score.chamfer_mean_m = mean / static_cast<double>(d.size());
         score.chamfer_p95_m = percentile(d, 0.95);
         const std::vector<Eigen::Vector3f> exposed = surfaceSamples(object->mesh, *T_true, 0.002, true);
-        const solvers::NearestNeighborTarget near_model(model_world, {}, static_cast<float>(kCompletenessDistance));
-        size_t covered = 0;
-        for (const Eigen::Vector3f& p : exposed) covered += near_model.find(p, static_cast<float>(kCompletenessDistance), hit);
-        score.completeness = exposed.empty() ? NAN : static_cast<double>(covered) / static_cast<double>(exposed.size());
-        // The bound any model of this run could reach: the completeness, by the same rule, of an
+        // Share of the exposed samples within kCompletenessDistance of a point set.
+        const auto coveredShare = [&](std::vector<Eigen::Vector3f> points) {
+          const solvers::NearestNeighborTarget near(std::move(points), {}, static_cast<float>(kCompletenessDistance));
+          size_t covered = 0;
+          for (const Eigen::Vector3f& p : exposed) covered += near.find(p, static_cast<float>(kCompletenessDistance), hit);
+          return static_cast<double>(covered) / static_cast<double>(exposed.size());
+        };
+        score.completeness = exposed.empty() ? NAN : coveredShare(model_world);
+        // What perfect segmentation and tracking would reach from the run's views (not a bound: a
+        // model's points beside the mask can cover more): the completeness, by the same rule, of an
         // oracle model holding every reliable depth point on the object's true mask in every state,
-        // placed by the true poses (perfect segmentation and tracking).
+        // placed by the true poses.
         if (truth.masks) {
           std::vector<Eigen::Vector3f> oracle;
           for (int s2 = 0; s2 < states; ++s2) {
@@ -243,12 +248,7 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
                 if (ids(u, v) == matched->mask_value && q.allFinite()) oracle.push_back(T_last_camera * q);
               }
           }
-          if (!oracle.empty() && !exposed.empty()) {
-            const solvers::NearestNeighborTarget near_oracle(std::move(oracle), {}, static_cast<float>(kCompletenessDistance));
-            size_t reachable = 0;
-            for (const Eigen::Vector3f& p : exposed) reachable += near_oracle.find(p, static_cast<float>(kCompletenessDistance), hit);
-            mj["completeness_oracle"] = static_cast<double>(reachable) / static_cast<double>(exposed.size());
-          }
+          if (!oracle.empty() && !exposed.empty()) mj["completeness_oracle"] = coveredShare(std::move(oracle));
         }
         mj["chamfer_mean_m"] = score.chamfer_mean_m;
         mj["chamfer_p95_m"] = score.chamfer_p95_m;
