@@ -1,4 +1,5 @@
 #include "mjcf_text.hpp"
+#include "box_box_guard.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,6 +9,7 @@
 namespace tactex::sim::mjcf {
 
 mjModel* loadMjcfText(const std::string& xml, const char* name, std::string& error) {
+  installBoxBoxGuard();  // before MuJoCo ever collides two of our boxes
   auto vfs = std::make_unique<mjVFS>();  // about 2 MB of file names: not for the stack
   mj_defaultVFS(vfs.get());
   if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) {

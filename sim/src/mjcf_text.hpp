@@ -37,7 +37,8 @@ std::string vertexList(const Points& points) {
   return s.str();
 }
 
-/// Compiles MJCF text through an in-memory file `name`. Null with MuJoCo's message in `error` when
+/// Compiles MJCF text through an in-memory file `name` (installing the box-box guard first,
+/// box_box_guard.hpp). Null with MuJoCo's message in `error` when
 /// it rejects the model (callers name the scene in their own exception).
 mjModel* loadMjcfText(const std::string& xml, const char* name, std::string& error);
 

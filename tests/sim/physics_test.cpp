@@ -189,6 +189,27 @@ TEST(Physics, APushedObjectPushesTheNextOneAndFreezingDistantObjectsChangesNothi
   }
 }
 
+TEST(Physics, ATallBoxPushedOnItsBroadFaceSlidesWhereverItStands) {
+  // MuJoCo's box-box collider gives a box resting face to face on the table slab, in some poses,
+  // phantom contacts a box's width deep (google-deepmind/mujoco#3476); unguarded, the solver flung
+  // the box of the seventh pose here at 28 m/s. sim drops them (box_box_guard.hpp).
+  for (int i = 0; i < 12; ++i) {
+    Scene scene = test::singleBoxScene({0.19, 0.07, 0.28}, 0.3 * std::sin(0.37 * i), 0.2 * std::cos(0.53 * i));
+    SceneObject& box = scene.objects[0];
+    box.mass = 0.4;
+    box.friction = 0.5;
+    box.T_world_object.linear() = Eigen::AngleAxisd(3.0 * i * kDeg, Vec3::UnitZ()).toRotationMatrix();
+    PhysicsWorld world(scene);
+    const Isometry3 before = world.objectPoses()[0];
+    const Vec2 normal = (before.linear() * Vec3::UnitY()).head<2>().normalized();
+    const PushOutcome out = world.execute(translate(before.translation().head<2>() - 0.035 * normal, normal, 0.05, 0.025));
+    ASSERT_EQ(out.status, PushStatus::kOk) << "pose " << i << ": " << out.detail;
+    const Vec3 moved = out.poses_after[0].translation() - before.translation();
+    EXPECT_NEAR(moved.head<2>().dot(normal), 0.05, 0.01) << "pose " << i;
+    EXPECT_LT(std::abs(moved.z()), 0.002) << "pose " << i;
+  }
+}
+
 TEST(Physics, ActionsThatCannotRunAreErrorsBeforeAnythingMoves) {
   PhysicsWorld world(boxScene());
   PushAction unknown = translate({-0.05, 0.0}, {1.0, 0.0}, 0.1);
