@@ -65,7 +65,11 @@ ChangeSets computeChangeSets(const Observation& P, const Observation& Q, const C
   ChangeSets c;
   const size_t n = P.frame.depth.size();
   for (size_t i = 0; i < n; ++i) {
-    if (!P.reliable(i) || !Q.reliable(i)) continue;  // unreliable and invalid pixels never enter
+    if (!P.reliable(i) || !Q.reliable(i)) {  // unreliable and invalid pixels never enter
+      if (P.unmeasured(i) && Q.reliable(i)) c.appeared.push_back(static_cast<std::uint32_t>(i));
+      else if (P.reliable(i) && Q.unmeasured(i)) c.vanished.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
     ++c.compared;
     const float pz = P.frame.depth.data[i], qz = Q.frame.depth.data[i];
     const float t = tau(pz);

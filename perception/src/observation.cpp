@@ -24,6 +24,7 @@ Observation observe(const std::vector<const RgbdFrame*>& frames, const PinholeCa
   o.filter_status = stats.status;
   o.frame = reliableMeanFrame(stats, *frames.front());
   o.stddev = std::move(stats.stddev);
+  o.samples = std::move(stats.samples);
   o.cloud = toCameraCloud(o.frame, camera);
   o.normals = organizedNormals(o.cloud, settings.normal_radius);
   return o;

@@ -1,4 +1,5 @@
 #include <tactex/perception/scene_tracker.hpp>
+#include <tactex/models/footprint.hpp>
 #include <tactex/solvers/correspondence.hpp>
 
 #include <algorithm>
@@ -126,6 +127,47 @@ std::vector<std::uint32_t> unite(const std::vector<std::uint32_t>& a, const std:
   return out;
 }
 
+/// Per pixel of `view`: 1 where the pixel's ray misses the support, that is never meets its plane
+/// or meets it outside the convex hull of the plane's inliers in `view` (grown by 1 cm). A pixel
+/// measured nothing there because nothing was in range (the dark beyond the table); one that
+/// meets the support measured nothing because of a range shadow or a dropout. All 0 without a plane.
+std::vector<std::uint8_t> beyondSupport(const Observation& view, const PlaneFitResult& plane) {
+  std::vector<std::uint8_t> out(view.cloud.points.size(), 0);
+  if (plane.status != PlaneFitStatus::kOk || plane.inliers.size() != out.size()) return out;
+  const Eigen::Vector3d n = plane.plane.normal.normalized();
+  const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  std::vector<Vec2> on_plane;
+  for (size_t i = 0; i < out.size(); ++i)
+    if (plane.inliers[i] && view.cloud.points[i].allFinite()) {
+      const Eigen::Vector3d p = view.cloud.points[i].cast<double>();
+      on_plane.emplace_back(e1.dot(p), e2.dot(p));
+    }
+  const Polygon2 hull = convexHull(std::move(on_plane));
+  if (hull.size() < 3) return out;
+  const double grow = 0.01;  // m
+  const auto inside = [&](const Vec2& q) {
+    for (size_t k = 0; k < hull.size(); ++k) {
+      const Vec2 a = hull[k], edge = hull[(k + 1) % hull.size()] - a;
+      if (edge.x() * (q - a).y() - edge.y() * (q - a).x() < -grow * edge.norm()) return false;  // right of a CCW edge
+    }
+    return true;
+  };
+  const Intrinsics& K = view.intrinsics;
+  const int W = view.width();
+  for (size_t i = 0; i < out.size(); ++i) {
+    const int u = static_cast<int>(i % static_cast<size_t>(W)), v = static_cast<int>(i / static_cast<size_t>(W));
+    const Eigen::Vector3d ray((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+    const double along = plane.plane.normal.dot(ray);  // the camera (origin) is on the normal's side: d > 0
+    if (along >= 0.0) {
+      out[i] = 1;
+      continue;
+    }
+    const Eigen::Vector3d hit = (-plane.plane.d / along) * ray;
+    out[i] = !inside({e1.dot(hit), e2.dot(hit)});
+  }
+  return out;
+}
+
 template <typename T>
 std::vector<T> pick(const std::vector<T>& values, const std::vector<std::uint32_t>& pixels) {
   std::vector<T> out;
@@ -222,6 +264,7 @@ const PlaneFitResult& SceneTracker::start(Observation first) {
     candidates_ = findCandidates(first.cloud, plane_.plane, settings_.candidates, nullptr, &plane_.inliers);
   else
     candidates_.status = CandidateStatus::kNoCandidates;
+  beyond_support_ = beyondSupport(first, plane_);
   foreground_.push_back(foregroundOf(first));
   observations_.push_back(std::move(first));
   return plane_;
@@ -333,7 +376,32 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
 
   // 1. Change sets without any object knowledge, and which model they fall on (its mask in P).
   auto t = std::chrono::steady_clock::now();
-  const ChangeSets all = computeChangeSets(P, Q, settings_.change_sets);
+  ChangeSets all = computeChangeSets(P, Q, settings_.change_sets);
+  // Our addition to thesis Sec. 3.1: where one view measured nothing (no frame did: nothing in range,
+  // such as the dark beyond the table), the other view's point is the closer one. A tall box pushed
+  // away from the camera rises in the image against that dark: the far part of its top appears
+  // only there, and the depth-only rules had left it out of C+ (and its footprint a few centimetres
+  // short). Only where the pixel's ray passes beyond the support (a range shadow on the table or on a
+  // neighbour is no void) and only points above the plane count.
+  // And not when one view measured under half as many pixels as the other: that is a sensor dropout,
+  // not a motion of everything the other view sees.
+  const auto measured = [](const Observation& o) {
+    size_t count = 0;
+    for (size_t i = 0; i < o.frame.status.size(); ++i) count += o.reliable(i);
+    return count;
+  };
+  const size_t measured_P = measured(P), measured_Q = measured(Q);
+  if (settings_.unmeasured_is_far && 2 * measured_P >= measured_Q && 2 * measured_Q >= measured_P) {
+    const std::vector<std::uint8_t>& above_P = foreground_[static_cast<size_t>(n)];
+    const std::vector<std::uint8_t>& above_Q = foreground_.back();
+    std::vector<std::uint32_t> plus, minus;
+    for (const std::uint32_t i : all.appeared)
+      if (above_Q[i] && beyond_support_[i]) plus.push_back(i);
+    for (const std::uint32_t i : all.vanished)
+      if (above_P[i] && beyond_support_[i]) minus.push_back(i);
+    all.plus = unite(all.plus, plus);
+    all.minus = unite(all.minus, minus);
+  }
   ChangeSets raw = all;
   keepObjectChanges(raw, P, Q, nullptr);
   int moved = -1;
@@ -374,7 +442,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     c = all;
     std::vector<std::uint32_t> on_mask;
     for (const std::uint32_t i : all.plus)
-      if (mask.data[i]) on_mask.push_back(i);
+      if (mask.data[i] && P.reliable(i)) on_mask.push_back(i);  // (not where P measured nothing)
     c.minus = unite(all.minus, on_mask);
     keepObjectChanges(c, P, Q, &mask);
   } else {
@@ -799,16 +867,28 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
   // one, the smallest turn (a symmetric body matches at any angle: the motion that explains the view
   // with the least rotation is the likeliest push).
   std::vector<Relocalization> accepted;
-  for (const Isometry3& h : hypotheses) {
+  const auto test = [&](const Isometry3& h) {
     bool ok = false;
     const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, settings_.tracking, support_normal, ok);
-    if (!ok) continue;
+    if (!ok) return false;
     std::vector<Eigen::Vector3f> candidate_points;
     const Eigen::Isometry3f T = r.T_target_source.cast<float>();
     for (const Eigen::Vector3f& p : points) candidate_points.push_back(T * p);
     const double fs = freeSpaceFraction(candidate_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
     const double tilt = std::acos(std::clamp((r.T_target_source.linear() * up).dot(up), -1.0, 1.0)) * 180.0 / M_PI;
-    if (fs <= settings_.relocalize_max_free_space && tilt <= settings_.max_tilt_deg) accepted.push_back({true, r, fs, tilt});
+    if (fs > settings_.relocalize_max_free_space || tilt > settings_.max_tilt_deg) return false;
+    accepted.push_back({true, r, fs, tilt});
+    return true;
+  };
+  for (const Isometry3& h : hypotheses) test(h);
+  // Each accepted registration's half turn about the support normal, registered again: a box matches
+  // itself turned by half a turn, and when the view shows too little to pin it down (one narrow face
+  // at grazing light), the registration from near the true pose may slide off while its twin fits.
+  // The twin then ties with it and the smaller turn below wins.
+  const size_t first_pass = accepted.size();
+  for (size_t k = 0; k < first_pass; ++k) {
+    const Isometry3 T = accepted[k].registration.T_target_source;
+    test(turned(T, M_PI, T * centroid));
   }
   std::vector<RelocalizationHypothesis> alike;
   for (const Relocalization& a : accepted)

@@ -169,8 +169,12 @@ solvers::IcpResult alignToView(const std::vector<Eigen::Vector3f>& points, const
     throw std::invalid_argument("TrackingSettings: " + problem);
   if (normals.size() != points.size()) throw std::invalid_argument("alignToView: one normal per point");
   Source source;
+  const Eigen::Isometry3f T0 = T_initial.cast<float>();
   for (size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) continue;
+    // Only points the camera can see from T_initial: a model seen from every side is mostly hidden
+    // from one view, and its hidden faces would pull towards the nearest visible surfaces.
+    if (normals[i].allFinite() && (T0.linear() * normals[i]).dot(T0 * points[i]) >= 0.0f) continue;
     source.points.push_back(points[i]);
     source.normals.push_back(normals[i]);
     source.centroid += points[i].cast<double>();
@@ -214,7 +218,8 @@ TrackingResult trackMotion(const Observation& P, const Observation& Q, const std
   r.T_motion = r.forward.T_target_source;
   r.fitness = r.forward.fitness;
   r.inlier_rmse = r.forward.inlier_rmse;
-  if (r.forward.status == solvers::IcpStatus::kTooFewPoints) return finish(TrackingStatus::kTooFewPoints);
+  // (C- is large enough: an ICP that ends with too few pairs lost them on the way, from a guess too
+  // far off. That is a motion not found, which relocalization may still recover, not a small C-.)
   if (!converged(r.forward, settings)) return finish(TrackingStatus::kNotConverged);
 
   // ... and C+ against the old view P is the check: the two motions should be inverse to each other.

@@ -47,6 +47,15 @@ struct View {
     frame.color.data[i] = c;
     return *this;
   }
+  /// Pixel i measured in `count` of the five frames: missing often enough to be unreliable; with 0,
+  /// unmeasured (nothing in range).
+  View& measuredIn(size_t i, std::uint8_t count) {
+    frame.status.data[i] = DepthStatus::kNoMeasurement;
+    if (samples.empty()) samples = Image<std::uint8_t>(frame.width(), frame.height(), 5);
+    samples.data[i] = count;
+    return *this;
+  }
+  Image<std::uint8_t> samples;  // empty: unknown (as built by hand)
   Observation observation(int state = 0) const {
     Observation o;
     o.state = state;
@@ -56,6 +65,7 @@ struct View {
     o.cloud = toCameraCloud(frame, camera);
     o.normals = organizedNormals(o.cloud, 1);
     o.stddev = Image<float>(frame.width(), frame.height(), 0.0f);
+    o.samples = samples;
     return o;
   }
 };
@@ -163,6 +173,25 @@ TEST(ChangeSets, UnreliableAndInvalidPixelsNeverEnter) {
     EXPECT_EQ(c.color_changes, 0u) << static_cast<int>(s);
     EXPECT_TRUE(closerPixels(q.observation(1), p.observation(0), settings).empty()) << static_cast<int>(s);
   }
+}
+
+TEST(ChangeSets, PixelsOneViewNeverMeasuredAreListedApartFromTheRules) {
+  // Pixel 1: nothing in range in P, a surface in Q (appeared). Pixel 2: the reverse (vanished).
+  // Pixel 3: missing in 3 of P's 5 frames (noisy, not unmeasured). Pixel 4: unmeasured in both.
+  // Pixel 5: unmeasured in P, but without sample counts (a hand-built view): unknown, never listed.
+  View p(1.0f), q(1.0f);
+  p.measuredIn(1, 0).measuredIn(3, 2).measuredIn(4, 0);
+  q.measuredIn(2, 0).measuredIn(4, 0);
+  const Image<std::uint8_t> all(kW, kH, 1);
+  const ChangeSets c = computeChangeSets(p.observation(0), q.observation(1), {}, &all);
+  EXPECT_EQ(c.appeared, Pixels{1});
+  EXPECT_EQ(c.vanished, Pixels{2});
+  EXPECT_TRUE(c.plus.empty() && c.minus.empty()) << "the depth rules compare two depths only";
+  EXPECT_EQ(c.compared, static_cast<size_t>(kW * kH - 4));
+  View unknown(1.0f);
+  unknown.status(5, DepthStatus::kNoMeasurement);
+  const ChangeSets u = computeChangeSets(unknown.observation(0), View(1.0f).observation(1));
+  EXPECT_TRUE(u.appeared.empty() && u.vanished.empty());
 }
 
 TEST(ChangeSets, TauFollowsTheNoiseModel) {

@@ -419,6 +419,39 @@ TEST(SceneTracker, ARelocalizedCylinderMovesWithoutTurning) {
   EXPECT_GE(relocalized, 4);
 }
 
+TEST(SceneTracker, ATallBoxPushedAwaySeesTheFarPartOfItsTopAgainstTheDarkBeyondTheTable) {
+  // The camera sees the top of a 28 cm box near the table's far edge against nothing in range. Pushed
+  // 4 cm away, the top's far part appears where the old view measured nothing: with
+  // unmeasured_is_far it joins C+, and the model spans the box's depth.
+  Scene scene = test::singleBoxScene({0.19, 0.07, 0.28}, 0.0, 0.30);
+  for (const bool rule : {true, false}) {
+    World world(scene);
+    SceneTrackerSettings settings;
+    settings.unmeasured_is_far = rule;
+    SceneTracker tracker(world.camera(), settings);
+    tracker.start(world.observe());
+    world.push(0, 0.0, 0.04, 0.0);
+    const StepReport r = tracker.step(world.observe(), frontFace(world, 0, 0));
+    ASSERT_EQ(r.outcome, StepOutcome::kMoved) << describe(r);
+    ASSERT_EQ(tracker.models().size(), 1u);
+    const ObjectModel& model = tracker.models()[0];
+    // The model's extent along the push (world y) above 20 cm, where only the top is: the far part.
+    const Isometry3 T_world_obj = world.camera().T_world_camera * model.T_camera_obj(1);
+    double y_min = 1e9, y_max = -1e9;
+    for (const Eigen::Vector3f& p : model.points()) {
+      const Vec3 w = T_world_obj * p.cast<double>();
+      if (w.z() < 0.20) continue;
+      y_min = std::min(y_min, w.y());
+      y_max = std::max(y_max, w.y());
+    }
+    const double far_edge = world.pose(1, 0).translation().y() + 0.035;
+    std::cout << describe(r) << "\n[ measured ] unmeasured_is_far " << rule << ": top from y = " << y_min
+              << " to " << y_max << " m (the far edge at " << far_edge << ")\n";
+    if (rule) EXPECT_NEAR(y_max, far_edge, 0.006);
+    else EXPECT_LT(y_max, far_edge - 0.015) << "the test needs a far part the depth rules miss";
+  }
+}
+
 TEST(SceneTracker, EmptyAndAllInvalidViewsDoNotCrash) {
   const Scene scene = test::singleBoxScene(kBox);
   {

@@ -287,6 +287,37 @@ TEST(Tracking, AChangeSetWithNothingToMatchDoesNotConverge) {
   EXPECT_TRUE(t.status == TrackingStatus::kNotConverged || t.status == TrackingStatus::kTooFewPoints) << describe(t);
 }
 
+TEST(Tracking, AModelSeenFromEverySideRegistersToAViewOfItsNearSide) {
+  // A whole model (every face of a tall box, as after a full exploration) against a view of its top
+  // and two sides, from 1 cm and 3 deg off: alignToView leaves out the faces turned away from the
+  // camera. (Kept, they find no partner: the fitness here falls from 0.89 to 0.45, and under
+  // min_fitness for a box seen end-on, where the tabletop explorations' relocalizations failed.)
+  Scene scene = test::singleBoxScene({0.19, 0.07, 0.28});
+  scene.objects[0].T_world_object = fromPose2({0.0, 0.05, 40.0 * kDeg}, 0.14);
+  const Rendered r = renderMotion(scene, 0, scene.objects[0].T_world_object);
+  const test::OrientedSamples model = test::surfaceSamples(makeBox({0.19, 0.07, 0.28}), 0.004, 5);
+  const Eigen::Isometry3f T_camera_object = (r.camera.T_world_camera.inverse() * scene.objects[0].T_world_object).cast<float>();
+  std::vector<Eigen::Vector3f> points, normals;
+  for (size_t i = 0; i < model.points.size(); ++i) {
+    points.push_back(T_camera_object * model.points[i]);
+    normals.push_back(T_camera_object.linear() * model.normals[i]);
+  }
+  const Eigen::Vector3d up_camera = r.camera.T_world_camera.linear().transpose() * Vec3::UnitZ();
+  Isometry3 start = Isometry3::Identity();
+  start.linear() = Eigen::AngleAxisd(3.0 * kDeg, up_camera).toRotationMatrix();
+  start.translation() = 0.01 * up_camera.unitOrthogonal();
+  bool converged = false;
+  const solvers::IcpResult fit = alignToView(points, normals, r.Q, aboveTable(r.Q, r.camera), start, {}, up_camera, converged);
+  const Vec3 c = r.camera.T_world_camera.inverse() * scene.objects[0].T_world_object.translation();
+  const double mm = (fit.T_target_source * c - c).norm() * 1e3;
+  const double deg = Eigen::AngleAxisd(fit.T_target_source.linear()).angle() / kDeg;
+  std::cout << "[ measured ] whole box model: fitness " << fit.fitness << ", error " << mm << " mm, " << deg << " deg\n";
+  EXPECT_TRUE(converged);
+  EXPECT_GT(fit.fitness, 0.8) << "of the points facing the camera";
+  EXPECT_LE(mm, 1.0);
+  EXPECT_LE(deg, 0.3);
+}
+
 TEST(Tracking, MisuseThrows) {
   const Scene scene = threeFaceBox();
   const Rendered r = renderMotion(scene, 0, pushed(scene.objects[0].T_world_object, 0.04, 0.0, 10.0));

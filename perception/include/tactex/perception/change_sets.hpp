@@ -39,6 +39,10 @@ struct ChangeSets {
   size_t closer = 0;     // q_z < p_z - tau: the new point is closer
   size_t farther = 0;    // q_z > p_z + tau: the new point is farther
   size_t color_changes = 0;  // equal depth, colour changed (counted whether or not use_color is on)
+  // Beside the rules (our addition): pixels one view measured nothing at in any frame
+  // (Observation::unmeasured) and the other reliably. Not in C- or C+; the caller decides.
+  std::vector<std::uint32_t> appeared;  // unmeasured in P, reliable in Q: pixel indices into Q
+  std::vector<std::uint32_t> vanished;  // reliable in P, unmeasured in Q: pixel indices into P
   double seconds = 0.0;
 };
 
@@ -47,8 +51,9 @@ struct ChangeSets {
 ///   q_z < p_z - tau: q in C+, and p in C- only where `object_mask_P` (the moved object's mask in P,
 ///                    from projecting its current model) is set: without a mask, no p;
 ///   q_z > p_z + tau: p in C-, q ignored.
-/// Unreliable and invalid pixels never enter. Throws std::invalid_argument when the views or the
-/// mask differ in size.
+/// Unreliable and invalid pixels never enter; those unmeasured in one view and reliable in the other
+/// are listed apart (`appeared`, `vanished`). Throws std::invalid_argument when the views or the mask
+/// differ in size.
 ChangeSets computeChangeSets(const Observation& P, const Observation& Q, const ChangeSetSettings& settings = {},
                              const Image<std::uint8_t>* object_mask_P = nullptr);
 

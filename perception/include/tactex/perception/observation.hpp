@@ -26,10 +26,14 @@ struct Observation {
   OrganizedCloud cloud;                   // camera frame; NaN where not reliable
   std::vector<Eigen::Vector3f> normals;   // per pixel, unit, towards the camera; NaN where unknown
   Image<float> stddev;                    // m, per-pixel depth spread over the frames (0 below 2 samples)
+  Image<std::uint8_t> samples;            // frames in which the pixel had a valid depth (empty: unknown)
 
   int width() const { return frame.width(); }
   int height() const { return frame.height(); }
   bool reliable(size_t i) const { return frame.status.data[i] == DepthStatus::kValid; }
+  /// No frame measured the pixel: nothing within the sensor's range there (or a range shadow), as
+  /// opposed to a noisy pixel. False when `samples` is unknown.
+  bool unmeasured(size_t i) const { return !samples.empty() && samples.data[i] == 0; }
 };
 
 /// Filters the frames of one state (filterNoisyPixels) and builds the observation. Throws

@@ -27,6 +27,10 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   ObjectModelSettings model;
   ProjectionSettings projection;  // splats are at least model.voxel wide
   double support_margin = 0.008;  // m: points this close to the plane are support, never matched by ICP
+  bool unmeasured_is_far = true;  // a pixel no frame of a view measured, whose ray passes beyond the
+                                  // support (nothing in range, not a shadow): the other view's point
+                                  // there above the plane (by support_margin) is the closer one, in C+
+                                  // (appeared) or C- (vanished); see step
   int min_moved_pixels = 150;     // fewer changed pixels on any object: nothing moved
   int min_component_pixels = 12;  // changed regions (8-connected) smaller than this are flicker
   double max_motion = 0.2;        // m: changed regions farther than this from the object's are not its motion
@@ -169,6 +173,7 @@ class SceneTracker {
   std::vector<Observation> observations_;
   std::vector<std::vector<std::uint8_t>> foreground_;
   PlaneFitResult plane_;
+  std::vector<std::uint8_t> beyond_support_;  // per pixel: its ray misses the support's measured extent
   CandidateResult candidates_;
   std::vector<ObjectModel> models_;
   std::vector<int> moved_model_;  // per transition: index of the model that moved, -1 none, -2 several

@@ -104,9 +104,10 @@ TrackingResult trackMotion(const Observation& P, const Observation& Q, const std
 
 /// The registration trackMotion runs on a change set (coarse nearest-neighbour stages from
 /// `T_initial`, then the fine stages), on any points: `points` (camera frame of the view, with
-/// unit `normals` or NaN) against `view`'s pixels where `use` is 1. Used to relocalise a whole
-/// model when its change sets gave an inconsistent motion. `converged` says whether the result
-/// passes trackMotion's own test (status, min_fitness).
+/// unit `normals` or NaN) against `view`'s pixels where `use` is 1. Points whose normal, moved by
+/// T_initial, faces away from the camera are left out. Used to relocalise a whole model when its
+/// change sets gave an inconsistent motion. `converged` says whether the result passes
+/// trackMotion's own test (status, min_fitness over the points kept).
 solvers::IcpResult alignToView(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals,
                                const Observation& view, const std::vector<std::uint8_t>& use, const Isometry3& T_initial,
                                const TrackingSettings& settings, const Eigen::Vector3d& support_normal, bool& converged);
