@@ -80,6 +80,7 @@ tracking:
   split_motions: false
   split_parts: false
   support_margin: 0.008
+  unmeasured_is_far: true
 
 planner:
   astar_epsilon: 0.01
@@ -94,7 +95,7 @@ planner:
   obstacles: {max_height: 0.5, own_distance: 0.015, support_margin: 0.008, support_tolerance: 0.01}
   push: {end_margin: 0.015, height_fraction: 0.35, hull_simplify: 0.002, max_height: 0.05, max_rotation_shift: 0.05,
     max_slide: 0.02, min_height: 0.015, min_rotation_deg: 2.0, min_translation: 0.005, quasi_static_rotation: true,
-    support: rim, tip_fraction: 0.8, touch_tolerance: 0.003}
+    rotation_shift_slack: 1.5, support: rim, tip_fraction: 0.8, touch_tolerance: 0.003}
   sigma_d: 0.02
   sigma_theta_deg: 10.0
   theta_star_deg: 30.0

@@ -65,8 +65,10 @@ std::string ExploreSettings::validate() const {
   if (std::string p = in("planner.push", planning.push.validate()); !p.empty()) return p;
   if (std::string p = in("planner.footprint", planning.footprint.validate()); !p.empty()) return p;
   if (!(planning.min_height > 0.0 && planning.max_height >= planning.min_height && planning.height_fraction > 0.0 &&
-        planning.tip_fraction > 0.0 && planning.max_rotation_shift > 0.0))
-    return "planner.push: need 0 < min_height <= max_height, height_fraction > 0, tip_fraction > 0 and max_rotation_shift > 0";
+        planning.tip_fraction > 0.0 && planning.max_rotation_shift > 0.0 &&
+        planning.rotation_shift_slack >= 1.0))
+    return "planner.push: need 0 < min_height <= max_height, height_fraction > 0, tip_fraction > 0, max_rotation_shift > 0 "
+           "and rotation_shift_slack >= 1";
   if (!(planning.obstacles.support_margin >= 0.0 && planning.obstacles.max_height > planning.obstacles.support_margin &&
         planning.obstacles.own_distance >= 0.0 && planning.obstacles.support_tolerance > 0.0))
     return "planner.obstacles: need 0 <= support_margin < max_height, own_distance >= 0, support_tolerance > 0";

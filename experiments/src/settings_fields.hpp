@@ -127,6 +127,7 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
     v.value("close_radius", s.projection.close_radius);
   });
   v.value("support_margin", s.support_margin);
+  v.value("unmeasured_is_far", s.unmeasured_is_far);
   v.value("min_moved_pixels", s.min_moved_pixels);
   v.value("min_component_pixels", s.min_component_pixels);
   v.value("max_motion", s.max_motion);
@@ -187,6 +188,7 @@ void visitFields(V& v, PlanningSection& s) {
     v.value("max_height", s.max_height);
     v.value("tip_fraction", s.tip_fraction);
     v.value("max_rotation_shift", s.max_rotation_shift);
+    v.value("rotation_shift_slack", s.rotation_shift_slack);
   });
   v.section("footprint", [&] {
     planning::FootprintSettings& f = s.footprint;

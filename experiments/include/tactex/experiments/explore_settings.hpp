@@ -39,6 +39,8 @@ struct PlanningSection {
   double tip_fraction = 0.8;      // footprint's depth along the push (perception::InitialPushSettings)
   double max_rotation_shift = 0.05;  // m: a rotational push whose quasi-static centre of rotation would
                                      // carry the footprint's centre farther turns by less
+  double rotation_shift_slack = 1.5;  // the turned centre, its quasi-static shift taken this many times
+                                      // over, must stay in reach (turns drag 1.3-1.4x farther)
 };
 
 struct ExploreLoopSettings {
