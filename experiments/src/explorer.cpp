@@ -583,44 +583,15 @@ class Explorer {
     } else {
       rotate.footprint_centre = worldPoint(here.object.centre);
       geometry_.height = pushHeight(top, std::min(here.object.l1, here.object.l2));
-      // A centre of rotation q far off drags the object along: its centre moves 2 |q - c| sin(angle / 2).
-      // Beyond max_rotation_shift the turn is made smaller (the next plan turns it on), so that the
-      // quasi-static arc stays accurate and the object stays near where the plan put it.
+      // A centre of rotation q far off drags the object along (its centre moves 2 |q - c| sin(angle / 2)):
+      // beyond max_rotation_shift the turn is made smaller (the next plan turns it on), so that the
+      // quasi-static arc stays accurate, and it must leave the object in the robot's reach.
       const planning::SceneCollision here_collision(here);
-      const Vec2 c = here.object.centre;
-      const auto turn = [&](double a, double& made) {
-        planning::RotationalPush p = planning::rotationalPush(here.object, a, geometry_);
-        const double lever = (p.rotation_centre - c).norm();
-        if (p.ok && 2.0 * lever * std::abs(std::sin(0.5 * a)) > settings_.planning.max_rotation_shift) {
-          a = std::copysign(2.0 * std::asin(std::min(1.0, settings_.planning.max_rotation_shift / (2.0 * lever))), a);
-          p = planning::rotationalPush(here.object, a, geometry_);
-        }
-        made = a;
-        return p;
-      };
-      // The footprint's centre turned about the push's centre of rotation q: c' = q + R (c - q).
-      const auto shiftOf = [&](const planning::RotationalPush& p, double a) -> Vec2 {
-        const Vec2 q = p.rotation_centre;
-        return (q + Eigen::Rotation2Dd(a) * (c - q)) - c;
-      };
-      // Turns drag the object along, so the turned centre, its shift taken rotation_shift_slack times
-      // over, must stay in the robot's reach; else the opposite turn is made, when it does.
-      const auto staysInReach = [&](const planning::RotationalPush& p, double a) {
-        const Vec2 end = c + settings_.planning.rotation_shift_slack * shiftOf(p, a);
-        return here_collision.inReach({end.x(), end.y(), 0.0});
-      };
-      double angle = 0.0, opposite_angle = 0.0;
-      planning::RotationalPush push = turn(plan.goal.theta, angle);
-      if (push.ok && !staysInReach(push, angle)) {
-        planning::RotationalPush opposite = turn(-plan.goal.theta, opposite_angle);
-        if (opposite.ok && staysInReach(opposite, opposite_angle)) {
-          push = std::move(opposite);
-          angle = opposite_angle;
-        } else {
-          push.ok = false;
-          push.why = "either turn would take it out of the robot's reach";
-        }
-      }
+      const planning::BoundedTurn bounded =
+          planning::boundedRotationalPush(here.object, plan.goal.theta, geometry_, settings_.planning.max_rotation_shift,
+                                          settings_.planning.rotation_shift_slack, here_collision);
+      const planning::RotationalPush& push = bounded.push;
+      const double angle = bounded.angle;
       if (!push.ok) {
         rotate.status = "not pushed: " + push.why;
       } else if (planning::gripperClearance(push.action, geometry_, here_collision) < 0.0) {
@@ -628,7 +599,7 @@ class Explorer {
       } else {
         rotate.action = toWorld(push.action, result_.T_world_plane);
         rotate.has_action = true;
-        const Vec2 moved = shiftOf(push, angle);
+        const Vec2 moved = bounded.shift;
         const Vec2 d = (result_.T_world_plane.linear() * Vec3(moved.x(), moved.y(), 0.0)).head<2>();
         rotate.planned = {d.x(), d.y(), angle};
       }

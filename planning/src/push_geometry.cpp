@@ -276,4 +276,35 @@ double gripperClearance(const PushAction& action, const PushGeometrySettings& se
   return smallest;
 }
 
+BoundedTurn boundedRotationalPush(const Footprint& footprint, double angle, const PushGeometrySettings& settings,
+                                  double max_shift, double shift_slack, const SceneCollision& collision) {
+  if (!(max_shift > 0.0) || !(shift_slack >= 1.0))
+    throw std::invalid_argument("boundedRotationalPush: need max_shift > 0 and shift_slack >= 1");
+  const Vec2 c = footprint.centre;
+  const auto turn = [&](double a) {
+    BoundedTurn t;
+    t.push = rotationalPush(footprint, a, settings);
+    const double lever = (t.push.rotation_centre - c).norm();
+    if (t.push.ok && 2.0 * lever * std::abs(std::sin(0.5 * a)) > max_shift) {
+      a = std::copysign(2.0 * std::asin(std::min(1.0, max_shift / (2.0 * lever))), a);
+      t.push = rotationalPush(footprint, a, settings);
+    }
+    t.angle = a;
+    const Vec2 q = t.push.rotation_centre;
+    t.shift = (q + Eigen::Rotation2Dd(a) * (c - q)) - c;
+    return t;
+  };
+  const auto staysInReach = [&](const BoundedTurn& t) {
+    const Vec2 end = c + shift_slack * t.shift;
+    return collision.inReach({end.x(), end.y(), 0.0});
+  };
+  BoundedTurn asked = turn(angle);
+  if (!asked.push.ok || staysInReach(asked)) return asked;
+  BoundedTurn other = turn(-angle);
+  if (other.push.ok && staysInReach(other)) return other;
+  asked.push.ok = false;
+  asked.push.why = "either turn would take it out of the robot's reach";
+  return asked;
+}
+
 }  // namespace tactex::planning

@@ -118,5 +118,45 @@ TEST(PushGeometry, TheGripperPathIsCheckedAgainstObstacles) {
   EXPECT_LT(gripperClearance(push.action, {}, SceneCollision(p)), 0.0);
 }
 
+TEST(PushGeometry, ABoundedTurnStaysNearAndInTheRobotsReach) {
+  // The default table's reach: 0.25-0.85 m around (0, -0.55). A 30 deg turn of the 10 x 6 cm box
+  // drags its centre 5 cm (the max_shift it is cut to, about 13 deg); checked 1.5 times over.
+  const Vec2 base(0.0, -0.55);
+  const auto endRadius = [&](const Footprint& f, const BoundedTurn& t) { return (f.centre + 1.5 * t.shift - base).norm(); };
+  {  // near the middle: the turn asked for, made smaller
+    const PlanningProblem p = test::emptyTable({0.0, 0.20});
+    const BoundedTurn t = boundedRotationalPush(p.object, 30.0 * kDeg, {}, 0.05, 1.5, SceneCollision(p));
+    ASSERT_TRUE(t.push.ok) << t.push.why;
+    EXPECT_GT(t.angle, 10.0 * kDeg);
+    EXPECT_LT(t.angle, 30.0 * kDeg);
+    EXPECT_NEAR(t.shift.norm(), 0.05, 1e-6);
+    EXPECT_LE(endRadius(p.object, t), 0.85);
+  }
+  {  // near the far edge of the reach: +30 deg would carry it out, so it turns the other way
+    const PlanningProblem p = test::emptyTable({0.0, 0.24});
+    PlanningProblem unbounded = p;
+    unbounded.reach.max = 10.0;
+    const BoundedTurn asked = boundedRotationalPush(p.object, 30.0 * kDeg, {}, 0.05, 1.5, SceneCollision(unbounded));
+    ASSERT_TRUE(asked.push.ok) << asked.push.why;
+    EXPECT_GT(asked.angle, 0.0);
+    EXPECT_GT(endRadius(p.object, asked), 0.85) << "the turn asked for would leave the reach";
+    const BoundedTurn t = boundedRotationalPush(p.object, 30.0 * kDeg, {}, 0.05, 1.5, SceneCollision(p));
+    ASSERT_TRUE(t.push.ok) << t.push.why;
+    EXPECT_LT(t.angle, 0.0);
+    EXPECT_LE(endRadius(p.object, t), 0.85);
+    EXPECT_FALSE(boundedRotationalPush(p.object, 30.0 * kDeg, {}, 0.05, 100.0, SceneCollision(p)).push.ok)
+        << "taken 100 times over, neither turn stays in";
+  }
+  {  // where the shift is along the reach's edge both ways: no turn
+    const PlanningProblem p = test::emptyTable({0.58, 0.05});
+    const BoundedTurn t = boundedRotationalPush(p.object, 30.0 * kDeg, {}, 0.05, 1.5, SceneCollision(p));
+    EXPECT_FALSE(t.push.ok);
+    EXPECT_NE(t.push.why.find("reach"), std::string::npos) << t.push.why;
+  }
+  const PlanningProblem p = test::emptyTable();
+  EXPECT_THROW(boundedRotationalPush(p.object, 0.5, {}, 0.0, 1.5, SceneCollision(p)), std::invalid_argument);
+  EXPECT_THROW(boundedRotationalPush(p.object, 0.5, {}, 0.05, 0.5, SceneCollision(p)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace tactex::planning

@@ -91,6 +91,20 @@ TranslationalPush translationalPush(const Footprint& footprint, const Vec2& disp
 /// its centre then moves by |q - centre| 2 sin(angle / 2).
 RotationalPush rotationalPush(const Footprint& footprint, double angle, const PushGeometrySettings& settings = {});
 
+/// A rotational push (rotationalPush) kept near where the object stands and in the robot's reach.
+/// Where its centre of rotation q would carry the footprint's centre farther than `max_shift` (m),
+/// the turn is made smaller. Its centre then moves by shift = q + R(angle) (c - q) - c. A turn whose
+/// c + shift_slack * shift leaves collision's reach (turns drag an object farther than the
+/// quasi-static arc says) is replaced by the opposite turn when that one stays in; else `ok` is
+/// false, saying why.
+struct BoundedTurn {
+  RotationalPush push;
+  double angle = 0.0;        // rad: the turn made (smaller than asked, or of the other sign)
+  Vec2 shift = Vec2::Zero();  // m: the footprint centre's predicted motion
+};
+BoundedTurn boundedRotationalPush(const Footprint& footprint, double angle, const PushGeometrySettings& settings,
+                                  double max_shift, double shift_slack, const SceneCollision& collision);
+
 /// Smallest FCL signed distance (m) of the two fingers (squares of side 2 finger_radius) to the
 /// obstacles along the action's gripper path (gripperWaypoints, every 5 mm).
 double gripperClearance(const PushAction& action, const PushGeometrySettings& settings, const SceneCollision& collision);
