@@ -127,6 +127,12 @@ std::vector<std::uint32_t> unite(const std::vector<std::uint32_t>& a, const std:
   return out;
 }
 
+size_t reliableCount(const Observation& view) {
+  size_t count = 0;
+  for (size_t i = 0; i < view.frame.status.size(); ++i) count += view.reliable(i);
+  return count;
+}
+
 /// Per pixel of `view`: 1 where the pixel's ray misses the support, that is never meets its plane
 /// or meets it outside the convex hull of the plane's inliers in `view` (grown by 1 cm). A pixel
 /// measured nothing there because nothing was in range (the dark beyond the table); one that
@@ -266,6 +272,7 @@ const PlaneFitResult& SceneTracker::start(Observation first) {
     candidates_.status = CandidateStatus::kNoCandidates;
   beyond_support_ = beyondSupport(first, plane_);
   foreground_.push_back(foregroundOf(first));
+  measured_.push_back(reliableCount(first));
   observations_.push_back(std::move(first));
   return plane_;
 }
@@ -367,6 +374,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     throw std::invalid_argument("SceneTracker::step: the view differs in size");
   next.state = n + 1;
   foreground_.push_back(foregroundOf(next));
+  measured_.push_back(reliableCount(next));
   observations_.push_back(std::move(next));
   const Observation& P = observations_[static_cast<size_t>(n)];
   const Observation& Q = observations_.back();
@@ -385,12 +393,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   // neighbour is no void) and only points above the plane count.
   // And not when one view measured under half as many pixels as the other: that is a sensor dropout,
   // not a motion of everything the other view sees.
-  const auto measured = [](const Observation& o) {
-    size_t count = 0;
-    for (size_t i = 0; i < o.frame.status.size(); ++i) count += o.reliable(i);
-    return count;
-  };
-  const size_t measured_P = measured(P), measured_Q = measured(Q);
+  const size_t measured_P = measured_[static_cast<size_t>(n)], measured_Q = measured_.back();
   if (settings_.unmeasured_is_far && 2 * measured_P >= measured_Q && 2 * measured_Q >= measured_P) {
     const std::vector<std::uint8_t>& above_P = foreground_[static_cast<size_t>(n)];
     const std::vector<std::uint8_t>& above_Q = foreground_.back();
@@ -867,18 +870,16 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
   // one, the smallest turn (a symmetric body matches at any angle: the motion that explains the view
   // with the least rotation is the likeliest push).
   std::vector<Relocalization> accepted;
-  const auto test = [&](const Isometry3& h) {
+  const auto test = [&](const Isometry3& h) {  // accepted gets the registration when the view accepts it
     bool ok = false;
     const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, settings_.tracking, support_normal, ok);
-    if (!ok) return false;
+    if (!ok) return;
     std::vector<Eigen::Vector3f> candidate_points;
     const Eigen::Isometry3f T = r.T_target_source.cast<float>();
     for (const Eigen::Vector3f& p : points) candidate_points.push_back(T * p);
     const double fs = freeSpaceFraction(candidate_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
     const double tilt = std::acos(std::clamp((r.T_target_source.linear() * up).dot(up), -1.0, 1.0)) * 180.0 / M_PI;
-    if (fs > settings_.relocalize_max_free_space || tilt > settings_.max_tilt_deg) return false;
-    accepted.push_back({true, r, fs, tilt});
-    return true;
+    if (fs <= settings_.relocalize_max_free_space && tilt <= settings_.max_tilt_deg) accepted.push_back({true, r, fs, tilt});
   };
   for (const Isometry3& h : hypotheses) test(h);
   // Each accepted registration's half turn about the support normal, registered again: a box matches

@@ -172,6 +172,7 @@ class SceneTracker {
   SceneTrackerSettings settings_;
   std::vector<Observation> observations_;
   std::vector<std::vector<std::uint8_t>> foreground_;
+  std::vector<size_t> measured_;  // per state: the reliable pixels of its view
   PlaneFitResult plane_;
   std::vector<std::uint8_t> beyond_support_;  // per pixel: its ray misses the support's measured extent
   CandidateResult candidates_;
