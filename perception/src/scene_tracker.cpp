@@ -278,6 +278,13 @@ const PlaneFitResult& SceneTracker::start(Observation first) {
 }
 
 ProjectedMask SceneTracker::projectedMask(const ObjectModel& model, int state) const {
+  const Observation& view = observations_.at(static_cast<size_t>(state));
+  ProjectedMask out = projectAt(model.pointsAt(state), model.T_camera_obj(state), view);
+  if (settings_.fill_to_support) fillToSupport(out, model.pointsAt(state), model.T_camera_obj(state), view);
+  return out;
+}
+
+ProjectedMask SceneTracker::heldMask(const ObjectModel& model, int state) const {
   return projectAt(model.pointsAt(state), model.T_camera_obj(state), observations_.at(static_cast<size_t>(state)));
 }
 
@@ -288,8 +295,74 @@ ProjectedMask SceneTracker::projectAt(const std::vector<Eigen::Vector3f>& points
   return projectPoints(points_obj, T_camera_obj, camera_.K, projection, &view.frame.depth);
 }
 
+void SceneTracker::fillToSupport(ProjectedMask& out, const std::vector<Eigen::Vector3f>& points_obj,
+                                 const Isometry3& T_camera_obj, const Observation& view) const {
+  if (plane_.status != PlaneFitStatus::kOk || points_obj.empty()) return;
+  ProjectionSettings projection = settings_.projection;
+  projection.splat_size = std::max(projection.splat_size, settings_.model.voxel);
+  const std::vector<Eigen::Vector3f> columns =
+      supportColumns(points_obj, planeInFrame(plane_.plane, T_camera_obj), projection.splat_size);
+  if (columns.empty()) return;
+  // The columns are a hypothesis. They take a pixel the model's points leave empty where the view
+  // measured a point above the support (by support_margin: not the table in front of an object whose
+  // sides curve in under it) within occlusion_tolerance of the column's depth, or where it measured
+  // nothing (a face at grazing light) in a region at least 3 px wide: the thinner strips along a
+  // silhouette are the object's range shadow on the table, which the model's noisy rim overlaps.
+  ProjectionSettings thin = projection;  // one-pixel splats: the columns do not widen the silhouette
+  thin.splat_size = 1e-6;
+  const ProjectedMask below = projectPoints(columns, T_camera_obj, camera_.K, thin, &view.frame.depth);
+  const float tolerance = static_cast<float>(std::max(settings_.projection.occlusion_tolerance, 0.0));
+  const Eigen::Vector3f normal = plane_.plane.normal.cast<float>();
+  const float d = static_cast<float>(plane_.plane.d), margin = static_cast<float>(settings_.support_margin);
+  const int W = out.mask.width, H = out.mask.height;
+  std::vector<std::uint8_t> dark(out.mask.size(), 0);  // column pixels the view did not measure
+  int u0 = W, u1 = -1, v0 = H, v1 = -1;
+  const auto take = [&](size_t i) {
+    out.mask.data[i] = 1;
+    ++out.pixels;
+    if (out.depth.data[i] == 0.0f) out.depth.data[i] = below.depth.data[i];
+  };
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
+      if (out.mask.data[i] || !below.mask.data[i]) continue;
+      if (view.unmeasured(i)) {
+        bool inner = true;  // the columns' silhouette less a pixel: it overhangs the object's by its noise
+        for (int dv = -1; dv <= 1 && inner; ++dv)
+          for (int du = -1; du <= 1 && inner; ++du) {
+            const int a = u + du, b = v + dv;
+            inner = a >= 0 && b >= 0 && a < W && b < H && below.mask.data[static_cast<size_t>(b) * static_cast<size_t>(W) + static_cast<size_t>(a)];
+          }
+        if (!inner) continue;
+        dark[i] = 1;
+        u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+      } else if (view.reliable(i)) {
+        const Eigen::Vector3f& p = view.cloud.points[i];
+        if (p.allFinite() && normal.dot(p) + d > margin &&
+            std::abs(view.frame.depth.data[i] - below.depth.data[i]) <= tolerance)
+          take(i);
+      }
+    }
+  // Opening of the dark pixels by a 3 x 3 square: those within a full square of them.
+  const auto at = [&](int u, int v) {
+    return u >= 0 && v >= 0 && u < W && v < H && dark[static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u)];
+  };
+  std::vector<std::uint8_t> opened(dark.size(), 0);
+  for (int v = v0 + 1; v < v1; ++v)
+    for (int u = u0 + 1; u < u1; ++u) {
+      bool full = true;
+      for (int dv = -1; dv <= 1 && full; ++dv)
+        for (int du = -1; du <= 1 && full; ++du) full = at(u + du, v + dv);
+      if (!full) continue;
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) opened[static_cast<size_t>(v + dv) * static_cast<size_t>(W) + static_cast<size_t>(u + du)] = 1;
+    }
+  for (size_t i = 0; i < opened.size(); ++i)
+    if (opened[i] && !out.mask.data[i]) take(i);
+}
+
 Image<std::uint8_t> SceneTracker::surfaceMask(const ObjectModel& model, int state, double depth_tolerance) const {
-  const ProjectedMask projected = projectedMask(model, state);
+  const ProjectedMask projected = heldMask(model, state);
   const Observation& view = observations_.at(static_cast<size_t>(state));
   const std::vector<std::uint8_t>& fore = foreground_.at(static_cast<size_t>(state));
   const int W = view.width(), H = view.height(), r = 2;  // px: splats leave holes between model points
@@ -413,7 +486,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     size_t best = 0;
     for (size_t m = 0; m < models_.size(); ++m) {
       if (models_[m].size() == 0) continue;
-      old_masks[m] = projectedMask(models_[m], n).mask;
+      old_masks[m] = heldMask(models_[m], n).mask;
       // Where it was last seen appearing counts too: a wrong pose estimate must not lose the object.
       Image<std::uint8_t> near = partialMask(models_[m], n);
       for (size_t i = 0; i < near.size(); ++i) near.data[i] |= old_masks[m].data[i];
@@ -938,7 +1011,7 @@ void SceneTracker::markNotMovable(const Eigen::Vector3d& pushed, int state, Step
     const std::vector<size_t>& pixels = found.candidates[static_cast<size_t>(best_candidate)].pixels;
     for (size_t m = 0; m < models_.size() && best_model < 0; ++m) {
       if (models_[m].size() == 0) continue;
-      const Image<std::uint8_t> mask = projectedMask(models_[m], state).mask;
+      const Image<std::uint8_t> mask = heldMask(models_[m], state).mask;
       size_t on = 0;
       for (const size_t i : pixels) on += mask.data[i] != 0;
       if (2 * on > pixels.size()) best_model = static_cast<int>(m);

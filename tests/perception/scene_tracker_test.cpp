@@ -452,6 +452,84 @@ TEST(SceneTracker, ATallBoxPushedAwaySeesTheFarPartOfItsTopAgainstTheDarkBeyondT
   }
 }
 
+/// Recall and false-positive rate (per truth pixel) of a mask, and how many truth pixels the view
+/// never measured.
+struct Fill {
+  double recall = 0.0, false_positives = 0.0;
+  size_t dark_truth = 0;
+};
+
+Fill fillScores(const Image<std::uint8_t>& mask, const Image<std::uint8_t>& truth, const Observation& view) {
+  size_t t = 0, hit = 0, fp = 0, dark = 0;
+  for (size_t i = 0; i < mask.size(); ++i) {
+    t += truth.data[i] != 0;
+    hit += truth.data[i] && mask.data[i];
+    fp += !truth.data[i] && mask.data[i];
+    dark += truth.data[i] && view.unmeasured(i);
+  }
+  return {static_cast<double>(hit) / static_cast<double>(t), static_cast<double>(fp) / static_cast<double>(t), dark};
+}
+
+/// Pushes object 0 of `scene` twice and scores its last-state mask with and without fill_to_support.
+std::array<Fill, 2> pushedTwice(const Scene& scene, const char* what) {
+  std::array<Fill, 2> out;
+  for (const bool fill : {true, false}) {
+    World world(scene);
+    SceneTrackerSettings settings;
+    settings.fill_to_support = fill;
+    SceneTracker tracker(world.camera(), settings);
+    EXPECT_EQ(tracker.start(world.observe()).status, PlaneFitStatus::kOk);
+    world.push(0, 0.0, 0.03, 0.0);
+    StepReport r = tracker.step(world.observe());
+    EXPECT_EQ(r.outcome, StepOutcome::kMoved) << describe(r);
+    world.push(0, 0.03, 0.0, 0.0);
+    r = tracker.step(world.observe());
+    EXPECT_EQ(r.outcome, StepOutcome::kMoved) << describe(r);
+    if (tracker.models().size() != 1u) {
+      ADD_FAILURE() << what << ": " << tracker.models().size() << " models";
+      return out;
+    }
+    const Fill f = fillScores(tracker.projectedMask(tracker.models()[0], 2).mask, world.truthMask(2, 0), tracker.observations()[2]);
+    std::cout << "[ measured ] " << what << ", fill_to_support " << fill << ": recall " << f.recall << ", false positives "
+              << f.false_positives << " (" << f.dark_truth << " of its pixels never measured)\n";
+    out[fill ? 0 : 1] = f;
+  }
+  return out;
+}
+
+TEST(SceneTracker, ATallBoxsFaceAtGrazingLightIsFilledDownToTheTable) {
+  // The tabletop's 19 x 7 x 28 cm cereal box turned so that its narrow face meets the camera's rays
+  // at about 82 deg, past the sensor's grazing limit (75 deg): no frame measures that face, and the
+  // model holds none of it. The columns under the top's rim fill it.
+  Scene scene = test::singleBoxScene({0.19, 0.07, 0.28}, 0.0, 0.20);
+  scene.objects[0].T_world_object = fromPose2({-0.03, 0.17, -15.0 * kDeg}, 0.14);
+  scene.sensor.noise = SensorSpec::Noise::kKinect;
+  const auto [on, off] = pushedTwice(scene, "a box's face at grazing light");
+  ASSERT_GE(on.dark_truth, 400u) << "the test needs a face the sensor does not measure";
+  // Measured: 0.912 -> 0.960; what stays missed is a pixel along the silhouette.
+  EXPECT_GE(on.recall, 0.95);
+  EXPECT_GE(on.recall, off.recall + 0.03);
+  EXPECT_LE(on.false_positives, off.false_positives + 0.01);
+}
+
+TEST(SceneTracker, ARoundedStonesSidesAreNotExtendedOverTheTableInFrontOfIt) {
+  // The tabletop's stone (a superquadric, 12 x 9 x 7 cm) bulges: under its widest rim its sides curve
+  // in. The columns from that rim pass in front of the table, which the view measures there: they
+  // take no pixel whose point is on the support.
+  Scene scene = test::singleBoxScene(kBox);
+  SceneObject& stone = scene.objects[0];
+  stone.shape.type = ShapeSpec::Type::kSuperquadric;
+  stone.shape.a = {0.06, 0.045, 0.035};
+  stone.shape.e = {0.6, 0.8};
+  stone.mesh = makeSuperquadric(stone.shape.a, stone.shape.e);
+  stone.T_world_object = fromPose2({0.0, 0.0, 15.0 * kDeg}, restingHeight(stone.mesh, 0.0));
+  scene.sensor.noise = SensorSpec::Noise::kKinect;
+  const auto [on, off] = pushedTwice(scene, "a rounded stone");
+  EXPECT_GE(on.recall, off.recall - 0.005);
+  EXPECT_LE(on.false_positives, off.false_positives + 0.01);
+  EXPECT_LE(on.false_positives, 0.03);
+}
+
 TEST(SceneTracker, EmptyAndAllInvalidViewsDoNotCrash) {
   const Scene scene = test::singleBoxScene(kBox);
   {

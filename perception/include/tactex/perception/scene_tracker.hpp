@@ -8,6 +8,7 @@
 #include <tactex/perception/model_refinement.hpp>
 #include <tactex/perception/object_model.hpp>
 #include <tactex/perception/projection.hpp>
+#include <tactex/perception/support_columns.hpp>
 #include <tactex/perception/support_plane.hpp>
 #include <tactex/perception/tracking.hpp>
 
@@ -26,6 +27,10 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   TrackingSettings tracking;
   ObjectModelSettings model;
   ProjectionSettings projection;  // splats are at least model.voxel wide
+  bool fill_to_support = true;    // segmentation masks (projectedMask) add columns from the rim of
+                                  // each model's footprint down to the plane (supportColumns): the
+                                  // lower sides the camera never measured, for objects standing on
+                                  // the support. Tracking does not use them
   double support_margin = 0.008;  // m: points this close to the plane are support, never matched by ICP
   bool unmeasured_is_far = true;  // a pixel no frame of a view measured, whose ray passes beyond the
                                   // support (nothing in range, not a shadow): the other view's point
@@ -140,7 +145,9 @@ class SceneTracker {
   const PlaneFitResult& plane() const { return plane_; }
   const CandidateResult& candidates() const { return candidates_; }  // of the first state
 
-  /// The model's mask in `state` by projection (thesis Sec. 3.4), occlusion-tested against that view.
+  /// The model's mask in `state` by projection (thesis Sec. 3.4), occlusion-tested against that view;
+  /// with fill_to_support, completed below the model down to the support (fillToSupport). The
+  /// segmentation: tracking itself uses what the model holds only.
   ProjectedMask projectedMask(const ObjectModel& model, int state) const;
   /// The pixels of the view of `state` that see the object's surface where the pose chain puts it:
   /// foreground, reliable, and within `depth_tolerance` (m) of the projected model's depth at some
@@ -160,6 +167,12 @@ class SceneTracker {
   /// Points (object frame) projected at T_camera_obj into `view`, occlusion-tested against its depth.
   ProjectedMask projectAt(const std::vector<Eigen::Vector3f>& points_obj, const Isometry3& T_camera_obj,
                           const Observation& view) const;
+  /// The projection of the model's points alone (no fill): what tracking and refinement use.
+  ProjectedMask heldMask(const ObjectModel& model, int state) const;
+  /// Adds to `out` (the projection of points_obj into `view`) the pixels of the support columns under
+  /// the model (supportColumns) that the view does not contradict.
+  void fillToSupport(ProjectedMask& out, const std::vector<Eigen::Vector3f>& points_obj, const Isometry3& T_camera_obj,
+                     const Observation& view) const;
   struct Relocalization {
     bool ok = false;
     solvers::IcpResult registration;  // T_target_source: the motion (camera frame)
