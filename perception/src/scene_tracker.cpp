@@ -316,7 +316,19 @@ void SceneTracker::fillToSupport(ProjectedMask& out, const std::vector<Eigen::Ve
   const float d = static_cast<float>(plane_.plane.d), margin = static_cast<float>(settings_.support_margin);
   const int W = out.mask.width, H = out.mask.height;
   std::vector<std::uint8_t> dark(out.mask.size(), 0);  // column pixels the view did not measure
-  int u0 = W, u1 = -1, v0 = H, v1 = -1;
+  std::vector<size_t> foot;  // column pixels measured at the support's height, at the column's depth
+  int u0 = W, u1 = -1, v0 = H, v1 = -1;   // of the dark pixels
+  int bu0 = W, bu1 = -1, bv0 = H, bv1 = -1;  // of the columns' pixels
+  // The columns' silhouette less a pixel: it overhangs the object's by its noise.
+  const auto inner = [&](int u, int v) {
+    for (int dv = -1; dv <= 1; ++dv)
+      for (int du = -1; du <= 1; ++du) {
+        const int a = u + du, b = v + dv;
+        if (!(a >= 0 && b >= 0 && a < W && b < H && below.mask.data[static_cast<size_t>(b) * static_cast<size_t>(W) + static_cast<size_t>(a)]))
+          return false;
+      }
+    return true;
+  };
   const auto take = [&](size_t i) {
     out.mask.data[i] = 1;
     ++out.pixels;
@@ -325,22 +337,18 @@ void SceneTracker::fillToSupport(ProjectedMask& out, const std::vector<Eigen::Ve
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) {
       const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
-      if (out.mask.data[i] || !below.mask.data[i]) continue;
+      if (!below.mask.data[i]) continue;
+      bu0 = std::min(bu0, u), bu1 = std::max(bu1, u), bv0 = std::min(bv0, v), bv1 = std::max(bv1, v);
+      if (out.mask.data[i]) continue;
       if (view.unmeasured(i)) {
-        bool inner = true;  // the columns' silhouette less a pixel: it overhangs the object's by its noise
-        for (int dv = -1; dv <= 1 && inner; ++dv)
-          for (int du = -1; du <= 1 && inner; ++du) {
-            const int a = u + du, b = v + dv;
-            inner = a >= 0 && b >= 0 && a < W && b < H && below.mask.data[static_cast<size_t>(b) * static_cast<size_t>(W) + static_cast<size_t>(a)];
-          }
-        if (!inner) continue;
+        if (!inner(u, v)) continue;
         dark[i] = 1;
         u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
       } else if (view.reliable(i)) {
         const Eigen::Vector3f& p = view.cloud.points[i];
-        if (p.allFinite() && normal.dot(p) + d > margin &&
-            std::abs(view.frame.depth.data[i] - below.depth.data[i]) <= tolerance)
-          take(i);
+        if (!p.allFinite() || std::abs(view.frame.depth.data[i] - below.depth.data[i]) > tolerance) continue;
+        if (normal.dot(p) + d > margin) take(i);
+        else if (settings_.fill_foot_by_color && inner(u, v)) foot.push_back(i);
       }
     }
   // Opening of the dark pixels by a 3 x 3 square: those within a full square of them.
@@ -359,6 +367,32 @@ void SceneTracker::fillToSupport(ProjectedMask& out, const std::vector<Eigen::Ve
     }
   for (size_t i = 0; i < opened.size(); ++i)
     if (opened[i] && !out.mask.data[i]) take(i);
+  if (foot.empty() || !view.frame.color.sameSize(W, H)) return;  // no colour: no decision
+  // At the object's foot depth cannot tell it from the support; colour can. A foot pixel is the
+  // object's when its colour is nearer the mean of the object's pixels just above the support
+  // (up to 3 cm over support_margin) than the mean of the support's pixels around the columns
+  // (within 8 px of their bounding box, outside them and the mask). Either mean from fewer than
+  // 20 pixels: no decision, nothing taken.
+  const auto height = [&](size_t i) { return normal.dot(view.cloud.points[i]) + d; };
+  Eigen::Vector3d object_sum = Eigen::Vector3d::Zero(), support_sum = Eigen::Vector3d::Zero();
+  int object_n = 0, support_n = 0;
+  const auto rgb = [&](size_t i) {
+    const Rgb8& c = view.frame.color.data[i];
+    return Eigen::Vector3d(c.r, c.g, c.b);
+  };
+  const int grow = 8;
+  for (int v = std::max(0, bv0 - grow); v <= std::min(H - 1, bv1 + grow); ++v)
+    for (int u = std::max(0, bu0 - grow); u <= std::min(W - 1, bu1 + grow); ++u) {
+      const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
+      if (!view.reliable(i) || !view.cloud.points[i].allFinite()) continue;
+      const float h = height(i);
+      if (out.mask.data[i] && h > margin && h <= margin + 0.03f) object_sum += rgb(i), ++object_n;
+      else if (!out.mask.data[i] && !below.mask.data[i] && std::abs(h) <= margin) support_sum += rgb(i), ++support_n;
+    }
+  if (object_n < 20 || support_n < 20) return;
+  const Eigen::Vector3d object_color = object_sum / object_n, support_color = support_sum / support_n;
+  for (const size_t i : foot)
+    if ((rgb(i) - object_color).squaredNorm() < (rgb(i) - support_color).squaredNorm()) take(i);
 }
 
 Image<std::uint8_t> SceneTracker::surfaceMask(const ObjectModel& model, int state, double depth_tolerance) const {

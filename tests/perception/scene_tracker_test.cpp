@@ -470,13 +470,14 @@ Fill fillScores(const Image<std::uint8_t>& mask, const Image<std::uint8_t>& trut
   return {static_cast<double>(hit) / static_cast<double>(t), static_cast<double>(fp) / static_cast<double>(t), dark};
 }
 
-/// Pushes object 0 of `scene` twice and scores its last-state mask with and without fill_to_support.
-std::array<Fill, 2> pushedTwice(const Scene& scene, const char* what) {
+/// Pushes object 0 of `scene` twice and scores its last-state mask with and without a rule
+/// (fill_to_support by default).
+std::array<Fill, 2> pushedTwice(const Scene& scene, const char* what, bool SceneTrackerSettings::*rule = &SceneTrackerSettings::fill_to_support) {
   std::array<Fill, 2> out;
   for (const bool fill : {true, false}) {
     World world(scene);
     SceneTrackerSettings settings;
-    settings.fill_to_support = fill;
+    settings.*rule = fill;
     SceneTracker tracker(world.camera(), settings);
     EXPECT_EQ(tracker.start(world.observe()).status, PlaneFitStatus::kOk);
     world.push(0, 0.0, 0.03, 0.0);
@@ -490,7 +491,7 @@ std::array<Fill, 2> pushedTwice(const Scene& scene, const char* what) {
       return out;
     }
     const Fill f = fillScores(tracker.projectedMask(tracker.models()[0], 2).mask, world.truthMask(2, 0), tracker.observations()[2]);
-    std::cout << "[ measured ] " << what << ", fill_to_support " << fill << ": recall " << f.recall << ", false positives "
+    std::cout << "[ measured ] " << what << ", " << (fill ? "with" : "without") << " the rule: recall " << f.recall << ", false positives "
               << f.false_positives << " (" << f.dark_truth << " of its pixels never measured)\n";
     out[fill ? 0 : 1] = f;
   }
@@ -506,7 +507,7 @@ TEST(SceneTracker, ATallBoxsFaceAtGrazingLightIsFilledDownToTheTable) {
   scene.sensor.noise = SensorSpec::Noise::kKinect;
   const auto [on, off] = pushedTwice(scene, "a box's face at grazing light");
   ASSERT_GE(on.dark_truth, 400u) << "the test needs a face the sensor does not measure";
-  // Measured: 0.912 -> 0.960; what stays missed is a pixel along the silhouette.
+  // Measured: 0.912 -> 0.963; what stays missed is a pixel along the silhouette.
   EXPECT_GE(on.recall, 0.95);
   EXPECT_GE(on.recall, off.recall + 0.03);
   EXPECT_LE(on.false_positives, off.false_positives + 0.01);
@@ -528,6 +529,22 @@ TEST(SceneTracker, ARoundedStonesSidesAreNotExtendedOverTheTableInFrontOfIt) {
   EXPECT_GE(on.recall, off.recall - 0.005);
   EXPECT_LE(on.false_positives, off.false_positives + 0.01);
   EXPECT_LE(on.false_positives, 0.03);
+}
+
+TEST(SceneTracker, ACansFootIsToldFromTheTableByItsColour) {
+  // The tabletop's blue can: at its foot the view measures points at the table's height, which depth
+  // cannot tell from the table; the columns take those whose colour is the can's.
+  Scene scene = test::singleBoxScene(kBox);
+  SceneObject& can = scene.objects[0];
+  can.shape.type = ShapeSpec::Type::kCylinder;
+  can.shape.radius = 0.033, can.shape.height = 0.12;
+  can.mesh = makeCylinder(can.shape.radius, can.shape.height);
+  can.color = {40, 110, 200};
+  can.T_world_object = fromPose2({0.0, 0.0, 0.0}, restingHeight(can.mesh, 0.0));
+  scene.sensor.noise = SensorSpec::Noise::kKinect;
+  const auto [on, off] = pushedTwice(scene, "a can's foot", &SceneTrackerSettings::fill_foot_by_color);
+  EXPECT_GE(on.recall, off.recall + 0.005);
+  EXPECT_LE(on.false_positives, off.false_positives + 0.002);
 }
 
 TEST(SceneTracker, EmptyAndAllInvalidViewsDoNotCrash) {
