@@ -298,101 +298,16 @@ ProjectedMask SceneTracker::projectAt(const std::vector<Eigen::Vector3f>& points
 void SceneTracker::fillToSupport(ProjectedMask& out, const std::vector<Eigen::Vector3f>& points_obj,
                                  const Isometry3& T_camera_obj, const Observation& view) const {
   if (plane_.status != PlaneFitStatus::kOk || points_obj.empty()) return;
-  ProjectionSettings projection = settings_.projection;
-  projection.splat_size = std::max(projection.splat_size, settings_.model.voxel);
-  const std::vector<Eigen::Vector3f> columns =
-      supportColumns(points_obj, planeInFrame(plane_.plane, T_camera_obj), projection.splat_size);
+  const double step = std::max(settings_.projection.splat_size, settings_.model.voxel);
+  const std::vector<Eigen::Vector3f> columns = supportColumns(points_obj, planeInFrame(plane_.plane, T_camera_obj), step);
   if (columns.empty()) return;
-  // The columns are a hypothesis. They take a pixel the model's points leave empty where the view
-  // measured a point above the support (by support_margin: not the table in front of an object whose
-  // sides curve in under it) within occlusion_tolerance of the column's depth, or where it measured
-  // nothing (a face at grazing light) in a region at least 3 px wide: the thinner strips along a
-  // silhouette are the object's range shadow on the table, which the model's noisy rim overlaps.
-  ProjectionSettings thin = projection;  // one-pixel splats: the columns do not widen the silhouette
+  ProjectionSettings thin = settings_.projection;  // one-pixel splats: the columns do not widen the silhouette
   thin.splat_size = 1e-6;
-  const ProjectedMask below = projectPoints(columns, T_camera_obj, camera_.K, thin, &view.frame.depth);
-  const float tolerance = static_cast<float>(std::max(settings_.projection.occlusion_tolerance, 0.0));
-  const Eigen::Vector3f normal = plane_.plane.normal.cast<float>();
-  const float d = static_cast<float>(plane_.plane.d), margin = static_cast<float>(settings_.support_margin);
-  const int W = out.mask.width, H = out.mask.height;
-  std::vector<std::uint8_t> dark(out.mask.size(), 0);  // column pixels the view did not measure
-  std::vector<size_t> foot;  // column pixels measured at the support's height, at the column's depth
-  int u0 = W, u1 = -1, v0 = H, v1 = -1;   // of the dark pixels
-  int bu0 = W, bu1 = -1, bv0 = H, bv1 = -1;  // of the columns' pixels
-  // The columns' silhouette less a pixel: it overhangs the object's by its noise.
-  const auto inner = [&](int u, int v) {
-    for (int dv = -1; dv <= 1; ++dv)
-      for (int du = -1; du <= 1; ++du) {
-        const int a = u + du, b = v + dv;
-        if (!(a >= 0 && b >= 0 && a < W && b < H && below.mask.data[static_cast<size_t>(b) * static_cast<size_t>(W) + static_cast<size_t>(a)]))
-          return false;
-      }
-    return true;
-  };
-  const auto take = [&](size_t i) {
-    out.mask.data[i] = 1;
-    ++out.pixels;
-    if (out.depth.data[i] == 0.0f) out.depth.data[i] = below.depth.data[i];
-  };
-  for (int v = 0; v < H; ++v)
-    for (int u = 0; u < W; ++u) {
-      const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
-      if (!below.mask.data[i]) continue;
-      bu0 = std::min(bu0, u), bu1 = std::max(bu1, u), bv0 = std::min(bv0, v), bv1 = std::max(bv1, v);
-      if (out.mask.data[i]) continue;
-      if (view.unmeasured(i)) {
-        if (!inner(u, v)) continue;
-        dark[i] = 1;
-        u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
-      } else if (view.reliable(i)) {
-        const Eigen::Vector3f& p = view.cloud.points[i];
-        if (!p.allFinite() || std::abs(view.frame.depth.data[i] - below.depth.data[i]) > tolerance) continue;
-        if (normal.dot(p) + d > margin) take(i);
-        else if (settings_.fill_foot_by_color && inner(u, v)) foot.push_back(i);
-      }
-    }
-  // Opening of the dark pixels by a 3 x 3 square: those within a full square of them.
-  const auto at = [&](int u, int v) {
-    return u >= 0 && v >= 0 && u < W && v < H && dark[static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u)];
-  };
-  std::vector<std::uint8_t> opened(dark.size(), 0);
-  for (int v = v0 + 1; v < v1; ++v)
-    for (int u = u0 + 1; u < u1; ++u) {
-      bool full = true;
-      for (int dv = -1; dv <= 1 && full; ++dv)
-        for (int du = -1; du <= 1 && full; ++du) full = at(u + du, v + dv);
-      if (!full) continue;
-      for (int dv = -1; dv <= 1; ++dv)
-        for (int du = -1; du <= 1; ++du) opened[static_cast<size_t>(v + dv) * static_cast<size_t>(W) + static_cast<size_t>(u + du)] = 1;
-    }
-  for (size_t i = 0; i < opened.size(); ++i)
-    if (opened[i] && !out.mask.data[i]) take(i);
-  if (foot.empty() || !view.frame.color.sameSize(W, H)) return;  // no colour: no decision
-  // At the object's foot depth cannot tell it from the support; colour can. A foot pixel is the
-  // object's when its colour is nearer the mean of the object's pixels just above the support
-  // (up to 3 cm over support_margin) than the mean of the support's pixels around the columns
-  // (within 8 px of their bounding box, outside them and the mask). Either mean from fewer than
-  // 20 pixels: no decision, nothing taken.
-  const auto height = [&](size_t i) { return normal.dot(view.cloud.points[i]) + d; };
-  Eigen::Vector3d object_sum = Eigen::Vector3d::Zero(), support_sum = Eigen::Vector3d::Zero();
-  int object_n = 0, support_n = 0;
-  const auto rgb = [&](size_t i) {
-    const Rgb8& c = view.frame.color.data[i];
-    return Eigen::Vector3d(c.r, c.g, c.b);
-  };
-  const int grow = 8;
-  for (int v = std::max(0, bv0 - grow); v <= std::min(H - 1, bv1 + grow); ++v)
-    for (int u = std::max(0, bu0 - grow); u <= std::min(W - 1, bu1 + grow); ++u) {
-      const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
-      if (!view.reliable(i) || !view.cloud.points[i].allFinite()) continue;
-      const float h = height(i);
-      if (out.mask.data[i] && h > margin && h <= margin + 0.03f) object_sum += rgb(i), ++object_n;
-      else if (!out.mask.data[i] && !below.mask.data[i] && std::abs(h) <= margin) support_sum += rgb(i), ++support_n;
-    }
-  if (object_n < 20 || support_n < 20) return;
-  const Eigen::Vector3d object_color = object_sum / object_n, support_color = support_sum / support_n;
-  for (const size_t i : foot)
-    if ((rgb(i) - object_color).squaredNorm() < (rgb(i) - support_color).squaredNorm()) take(i);
+  SupportFillSettings fill;
+  fill.support_margin = settings_.support_margin;
+  fill.depth_tolerance = std::max(settings_.projection.occlusion_tolerance, 0.0);
+  fill.foot_by_color = settings_.fill_foot_by_color;
+  perception::fillToSupport(out, projectPoints(columns, T_camera_obj, camera_.K, thin, &view.frame.depth), view, plane_.plane, fill);
 }
 
 Image<std::uint8_t> SceneTracker::surfaceMask(const ObjectModel& model, int state, double depth_tolerance) const {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
 
 namespace tactex::perception {
@@ -86,6 +87,104 @@ std::vector<Eigen::Vector3f> supportColumns(const std::vector<Eigen::Vector3f>& 
     for (int s = 1; s <= n_steps; ++s) out.push_back(top + down * static_cast<float>(s * step));
   }
   return out;
+}
+
+std::string SupportFillSettings::validate() const {
+  if (!(support_margin >= 0.0)) return "support_margin must be >= 0";
+  if (!(depth_tolerance >= 0.0)) return "depth_tolerance must be >= 0";
+  if (min_dark_width < 1) return "min_dark_width must be at least 1";
+  if (!(foot_object_band > 0.0)) return "foot_object_band must be positive";
+  if (foot_support_ring < 1 || foot_min_pixels < 1) return "foot_support_ring and foot_min_pixels must be at least 1";
+  return {};
+}
+
+void fillToSupport(ProjectedMask& out, const ProjectedMask& below, const Observation& view, const Plane& plane,
+                   const SupportFillSettings& settings) {
+  if (const std::string problem = settings.validate(); !problem.empty())
+    throw std::invalid_argument("SupportFillSettings: " + problem);
+  const int W = out.mask.width, H = out.mask.height;
+  if (!below.mask.sameSize(W, H) || !below.depth.sameSize(W, H) || !out.depth.sameSize(W, H) || view.width() != W ||
+      view.height() != H || view.cloud.points.size() != out.mask.size())
+    throw std::invalid_argument("fillToSupport: the mask, the columns' projection and the view differ in size");
+  const float tolerance = static_cast<float>(settings.depth_tolerance);
+  const Eigen::Vector3f normal = plane.normal.cast<float>();
+  const float d = static_cast<float>(plane.d), margin = static_cast<float>(settings.support_margin);
+  std::vector<std::uint8_t> dark(out.mask.size(), 0);  // column pixels the view did not measure
+  std::vector<size_t> foot;  // column pixels measured at the support's height, at the column's depth
+  int u0 = W, u1 = -1, v0 = H, v1 = -1;   // of the dark pixels
+  int bu0 = W, bu1 = -1, bv0 = H, bv1 = -1;  // of the columns' pixels
+  // The columns' silhouette less a pixel: it overhangs the object's by its noise.
+  const auto inner = [&](int u, int v) {
+    for (int dv = -1; dv <= 1; ++dv)
+      for (int du = -1; du <= 1; ++du) {
+        const int a = u + du, b = v + dv;
+        if (!(a >= 0 && b >= 0 && a < W && b < H && below.mask.data[static_cast<size_t>(b) * static_cast<size_t>(W) + static_cast<size_t>(a)]))
+          return false;
+      }
+    return true;
+  };
+  const auto take = [&](size_t i) {
+    out.mask.data[i] = 1;
+    ++out.pixels;
+    if (out.depth.data[i] == 0.0f) out.depth.data[i] = below.depth.data[i];
+  };
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
+      if (!below.mask.data[i]) continue;
+      bu0 = std::min(bu0, u), bu1 = std::max(bu1, u), bv0 = std::min(bv0, v), bv1 = std::max(bv1, v);
+      if (out.mask.data[i]) continue;
+      if (view.unmeasured(i)) {
+        if (!inner(u, v)) continue;
+        dark[i] = 1;
+        u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+      } else if (view.reliable(i)) {
+        const Eigen::Vector3f& p = view.cloud.points[i];
+        if (!p.allFinite() || std::abs(view.frame.depth.data[i] - below.depth.data[i]) > tolerance) continue;
+        if (normal.dot(p) + d > margin) take(i);
+        else if (settings.foot_by_color && inner(u, v)) foot.push_back(i);
+      }
+    }
+  // Opening of the dark pixels by a square of min_dark_width: those within a full square of them.
+  const auto at = [&](int u, int v) {
+    return u >= 0 && v >= 0 && u < W && v < H && dark[static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u)];
+  };
+  const int side = settings.min_dark_width;
+  std::vector<std::uint8_t> opened(dark.size(), 0);
+  for (int v = v0; v + side - 1 <= v1; ++v)  // (u, v): the square's top-left corner
+    for (int u = u0; u + side - 1 <= u1; ++u) {
+      bool full = true;
+      for (int dv = 0; dv < side && full; ++dv)
+        for (int du = 0; du < side && full; ++du) full = at(u + du, v + dv);
+      if (!full) continue;
+      for (int dv = 0; dv < side; ++dv)
+        for (int du = 0; du < side; ++du) opened[static_cast<size_t>(v + dv) * static_cast<size_t>(W) + static_cast<size_t>(u + du)] = 1;
+    }
+  for (size_t i = 0; i < opened.size(); ++i)
+    if (opened[i] && !out.mask.data[i]) take(i);
+  if (foot.empty() || !view.frame.color.sameSize(W, H)) return;  // no colour: no decision
+  // The foot: by colour (see the header).
+  const auto height = [&](size_t i) { return normal.dot(view.cloud.points[i]) + d; };
+  Eigen::Vector3d object_sum = Eigen::Vector3d::Zero(), support_sum = Eigen::Vector3d::Zero();
+  int object_n = 0, support_n = 0;
+  const auto rgb = [&](size_t i) {
+    const Rgb8& c = view.frame.color.data[i];
+    return Eigen::Vector3d(c.r, c.g, c.b);
+  };
+  const int grow = settings.foot_support_ring;
+  const float band = static_cast<float>(settings.foot_object_band);
+  for (int v = std::max(0, bv0 - grow); v <= std::min(H - 1, bv1 + grow); ++v)
+    for (int u = std::max(0, bu0 - grow); u <= std::min(W - 1, bu1 + grow); ++u) {
+      const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
+      if (!view.reliable(i) || !view.cloud.points[i].allFinite()) continue;
+      const float h = height(i);
+      if (out.mask.data[i] && h > margin && h <= margin + band) object_sum += rgb(i), ++object_n;
+      else if (!out.mask.data[i] && !below.mask.data[i] && std::abs(h) <= margin) support_sum += rgb(i), ++support_n;
+    }
+  if (object_n < settings.foot_min_pixels || support_n < settings.foot_min_pixels) return;
+  const Eigen::Vector3d object_color = object_sum / object_n, support_color = support_sum / support_n;
+  for (const size_t i : foot)
+    if ((rgb(i) - object_color).squaredNorm() < (rgb(i) - support_color).squaredNorm()) take(i);
 }
 
 }  // namespace tactex::perception

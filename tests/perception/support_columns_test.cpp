@@ -109,6 +109,18 @@ TEST(SupportColumns, PlaneInFrameKeepsSignedDistances) {
   }
 }
 
+TEST(SupportColumns, FillMisuseThrows) {
+  ProjectedMask mask, columns;
+  mask.mask = Image<std::uint8_t>(4, 4, 0), mask.depth = Image<float>(4, 4, 0.0f);
+  columns.mask = Image<std::uint8_t>(3, 3, 0), columns.depth = Image<float>(3, 3, 0.0f);
+  EXPECT_THROW(fillToSupport(mask, columns, Observation{}, floorPlane()), std::invalid_argument);  // sizes differ
+  SupportFillSettings bad;
+  bad.min_dark_width = 0;
+  EXPECT_THROW(fillToSupport(mask, mask, Observation{}, floorPlane(), bad), std::invalid_argument);
+  EXPECT_FALSE(bad.validate().empty());
+  EXPECT_TRUE(SupportFillSettings{}.validate().empty());
+}
+
 TEST(SupportColumns, MisuseThrows) {
   EXPECT_THROW(supportColumns(boxPoints(0.07), floorPlane(), 0.0), std::invalid_argument);
   EXPECT_THROW(supportColumns(boxPoints(0.07), floorPlane(), std::nan("")), std::invalid_argument);
