@@ -391,18 +391,23 @@ TEST(SceneTracker, RelocalizationKeepsTheSmallestTurnAmongHypothesesTheViewCanno
   EXPECT_EQ(pickRelocalization({}, 0.01), -1);
 }
 
+/// The single-box scene's box made an upright cylinder (m) where the box stood, under Kinect noise.
+Scene cylinderScene(double radius, double height) {
+  Scene scene = test::singleBoxScene(kBox);
+  SceneObject& can = scene.objects[0];
+  can.shape.type = ShapeSpec::Type::kCylinder;
+  can.shape.radius = radius, can.shape.height = height;
+  can.mesh = makeCylinder(radius, height);
+  can.T_world_object = fromPose2(can.rest, restingHeight(can.mesh, 0.0));
+  scene.sensor.noise = SensorSpec::Noise::kKinect;
+  return scene;
+}
+
 TEST(SceneTracker, ARelocalizedCylinderMovesWithoutTurning) {
   // A cylinder's turn about its axis is invisible: every relocalization hypothesis explains the view
   // alike. Tracking is made to fail (an inverse check no motion passes), so each push after the first
   // is recovered by relocalization; its motion must be the push's (no turn), not an arbitrary one.
-  Scene scene = test::singleBoxScene(kBox);
-  SceneObject& can = scene.objects[0];
-  can.shape.type = ShapeSpec::Type::kCylinder;
-  can.shape.radius = 0.04, can.shape.height = 0.11;
-  can.mesh = makeCylinder(can.shape.radius, can.shape.height);
-  can.T_world_object = fromPose2(can.rest, restingHeight(can.mesh, 0.0));
-  scene.sensor.noise = SensorSpec::Noise::kKinect;
-  World world(scene);
+  World world(cylinderScene(0.04, 0.11));
   SceneTrackerSettings settings;
   settings.tracking.max_inverse_displacement = 1e-9;
   SceneTracker tracker(world.camera(), settings);
@@ -534,14 +539,8 @@ TEST(SceneTracker, ARoundedStonesSidesAreNotExtendedOverTheTableInFrontOfIt) {
 TEST(SceneTracker, ACansFootIsToldFromTheTableByItsColour) {
   // The tabletop's blue can: at its foot the view measures points at the table's height, which depth
   // cannot tell from the table; the columns take those whose colour is the can's.
-  Scene scene = test::singleBoxScene(kBox);
-  SceneObject& can = scene.objects[0];
-  can.shape.type = ShapeSpec::Type::kCylinder;
-  can.shape.radius = 0.033, can.shape.height = 0.12;
-  can.mesh = makeCylinder(can.shape.radius, can.shape.height);
-  can.color = {40, 110, 200};
-  can.T_world_object = fromPose2({0.0, 0.0, 0.0}, restingHeight(can.mesh, 0.0));
-  scene.sensor.noise = SensorSpec::Noise::kKinect;
+  Scene scene = cylinderScene(0.033, 0.12);
+  scene.objects[0].color = {40, 110, 200};
   const auto [on, off] = pushedTwice(scene, "a can's foot", &SceneTrackerSettings::fill_foot_by_color);
   EXPECT_GE(on.recall, off.recall + 0.005);
   EXPECT_LE(on.false_positives, off.false_positives + 0.002);
