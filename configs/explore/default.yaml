@@ -34,7 +34,7 @@ tracking:
   enlarge_below: 1000000
   enlarge_change_sets: true
   enlarge_states: 3
-  fill_foot_by_color: true
+  fill_by_color: true
   fill_to_support: true
   free_space_lateral: 0.006
   free_space_margin: 0.01

@@ -129,7 +129,7 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.value("support_margin", s.support_margin);
   v.value("unmeasured_is_far", s.unmeasured_is_far);
   v.value("fill_to_support", s.fill_to_support);
-  v.value("fill_foot_by_color", s.fill_foot_by_color);
+  v.value("fill_by_color", s.fill_by_color);
   v.value("min_moved_pixels", s.min_moved_pixels);
   v.value("min_component_pixels", s.min_component_pixels);
   v.value("max_motion", s.max_motion);

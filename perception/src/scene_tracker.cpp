@@ -306,7 +306,7 @@ void SceneTracker::fillToSupport(ProjectedMask& out, const std::vector<Eigen::Ve
   SupportFillSettings fill;
   fill.support_margin = settings_.support_margin;
   fill.depth_tolerance = std::max(settings_.projection.occlusion_tolerance, 0.0);
-  fill.foot_by_color = settings_.fill_foot_by_color;
+  fill.by_color = settings_.fill_by_color;
   perception::fillToSupport(out, projectPoints(columns, T_camera_obj, camera_.K, thin, &view.frame.depth), view, plane_.plane, fill);
 }
 

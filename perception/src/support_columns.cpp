@@ -110,7 +110,7 @@ void fillToSupport(ProjectedMask& out, const ProjectedMask& below, const Observa
   const Eigen::Vector3f normal = plane.normal.cast<float>();
   const float d = static_cast<float>(plane.d), margin = static_cast<float>(settings.support_margin);
   std::vector<std::uint8_t> dark(out.mask.size(), 0);  // column pixels the view did not measure
-  std::vector<size_t> foot;  // column pixels measured at the support's height, at the column's depth
+  std::vector<size_t> foot;  // column pixels colour decides: at the support's height, at the column's depth (then unmeasured ones)
   int u0 = W, u1 = -1, v0 = H, v1 = -1;   // of the dark pixels
   int bu0 = W, bu1 = -1, bv0 = H, bv1 = -1;  // of the columns' pixels
   // The columns' silhouette less a pixel: it overhangs the object's by its noise.
@@ -142,7 +142,7 @@ void fillToSupport(ProjectedMask& out, const ProjectedMask& below, const Observa
         const Eigen::Vector3f& p = view.cloud.points[i];
         if (!p.allFinite() || std::abs(view.frame.depth.data[i] - below.depth.data[i]) > tolerance) continue;
         if (normal.dot(p) + d > margin) take(i);
-        else if (settings.foot_by_color && inner(u, v)) foot.push_back(i);
+        else if (settings.by_color && inner(u, v)) foot.push_back(i);
       }
     }
   // Opening of the dark pixels by a square of min_dark_width: those within a full square of them.
@@ -162,8 +162,14 @@ void fillToSupport(ProjectedMask& out, const ProjectedMask& below, const Observa
     }
   for (size_t i = 0; i < opened.size(); ++i)
     if (opened[i] && !out.mask.data[i]) take(i);
+  if (settings.by_color)  // the unmeasured column pixels the width rule left: by colour too
+    for (int v = std::max(0, bv0); v <= bv1; ++v)
+      for (int u = std::max(0, bu0); u <= bu1; ++u) {
+        const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
+        if (below.mask.data[i] && !out.mask.data[i] && view.unmeasured(i)) foot.push_back(i);
+      }
   if (foot.empty() || !view.frame.color.sameSize(W, H)) return;  // no colour: no decision
-  // The foot: by colour (see the header).
+  // By colour (see the header).
   const auto height = [&](size_t i) { return normal.dot(view.cloud.points[i]) + d; };
   Eigen::Vector3d object_sum = Eigen::Vector3d::Zero(), support_sum = Eigen::Vector3d::Zero();
   int object_n = 0, support_n = 0;
@@ -177,7 +183,7 @@ void fillToSupport(ProjectedMask& out, const ProjectedMask& below, const Observa
     for (int u = std::max(0, bu0 - grow); u <= std::min(W - 1, bu1 + grow); ++u) {
       const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
       if (!view.reliable(i) || !view.cloud.points[i].allFinite()) continue;
-      const float h = height(i);
+      const float h = height(i);  // (foot holds unmeasured pixels too: only measured ones are averaged)
       if (out.mask.data[i] && h > margin && h <= margin + band) object_sum += rgb(i), ++object_n;
       else if (!out.mask.data[i] && !below.mask.data[i] && std::abs(h) <= margin) support_sum += rgb(i), ++support_n;
     }

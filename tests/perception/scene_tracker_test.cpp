@@ -512,7 +512,7 @@ TEST(SceneTracker, ATallBoxsFaceAtGrazingLightIsFilledDownToTheTable) {
   scene.sensor.noise = SensorSpec::Noise::kKinect;
   const auto [on, off] = pushedTwice(scene, "a box's face at grazing light");
   ASSERT_GE(on.dark_truth, 400u) << "the test needs a face the sensor does not measure";
-  // Measured: 0.912 -> 0.963; what stays missed is a pixel along the silhouette.
+  // Measured: 0.912 -> 0.970; what stays missed is a pixel along the silhouette.
   EXPECT_GE(on.recall, 0.95);
   EXPECT_GE(on.recall, off.recall + 0.03);
   EXPECT_LE(on.false_positives, off.false_positives + 0.01);
@@ -538,10 +538,11 @@ TEST(SceneTracker, ARoundedStonesSidesAreNotExtendedOverTheTableInFrontOfIt) {
 
 TEST(SceneTracker, ACansFootIsToldFromTheTableByItsColour) {
   // The tabletop's blue can: at its foot the view measures points at the table's height, which depth
-  // cannot tell from the table; the columns take those whose colour is the can's.
+  // cannot tell from the table, and along its silhouette strips it measures nothing; the columns take
+  // those whose colour is the can's (fill_by_color).
   Scene scene = cylinderScene(0.033, 0.12);
   scene.objects[0].color = {40, 110, 200};
-  const auto [on, off] = pushedTwice(scene, "a can's foot", &SceneTrackerSettings::fill_foot_by_color);
+  const auto [on, off] = pushedTwice(scene, "a can's foot", &SceneTrackerSettings::fill_by_color);
   EXPECT_GE(on.recall, off.recall + 0.005);
   EXPECT_LE(on.false_positives, off.false_positives + 0.002);
 }

@@ -31,9 +31,9 @@ struct SceneTrackerSettings {  // one config fans out to the steps
                                   // each model's footprint down to the plane (supportColumns): the
                                   // lower sides the camera never measured, for objects standing on
                                   // the support. Tracking does not use them
-  bool fill_foot_by_color = true;  // ... and where a column meets the support, where depth cannot tell
-                                   // the object's foot from the table, a pixel whose colour is nearer
-                                   // the object's just above than the support's around
+  bool fill_by_color = true;  // ... and where depth cannot decide (the object's foot at the support's
+                              // height, unmeasured strips along its silhouette), a column pixel whose
+                              // colour is nearer the object's just above than the support's around
   double support_margin = 0.008;  // m: points this close to the plane are support, never matched by ICP
   bool unmeasured_is_far = true;  // a pixel no frame of a view measured, whose ray passes beyond the
                                   // support (nothing in range, not a shadow): the other view's point

@@ -34,7 +34,8 @@ struct SupportFillSettings {
   double support_margin = 0.008;   // m: a measured point this close to the plane is the support's
   double depth_tolerance = 0.01;   // m: a measured point this close to a column's depth is on it
   int min_dark_width = 3;          // px: unmeasured regions narrower than this are range shadows
-  bool foot_by_color = true;       // decide the foot (points at the support's height) by colour
+  bool by_color = true;            // decide by colour where depth cannot: the foot, and the unmeasured
+                                   // pixels the width rule leaves
   double foot_object_band = 0.03;  // m above support_margin: the object's pixels whose mean colour is its
   int foot_support_ring = 8;       // px around the columns' bounding box: the support's pixels
   int foot_min_pixels = 20;        // either mean from fewer pixels: no decision
@@ -48,12 +49,14 @@ struct SupportFillSettings {
 /// - measured nothing (a face at grazing light), inside the columns' silhouette less a pixel (it
 ///   overhangs the object's by the model's noise), in regions at least min_dark_width wide (an
 ///   opening: the thinner strips along a silhouette are the object's range shadow on the table);
-/// - with foot_by_color, measured at the support's height within depth_tolerance of the column,
-///   inside its silhouette less a pixel, and nearer in colour to the mean of the mask's pixels just
-///   above the support (up to foot_object_band over support_margin) than to the mean of the
-///   support's pixels within foot_support_ring of the columns' bounding box (outside them and the
-///   mask). Depth cannot tell an object's foot from the table; colour can. No colour image, or
-///   either mean from fewer than foot_min_pixels: nothing taken there.
+/// - with by_color, where depth cannot decide, by colour: pixels measured at the support's height
+///   within depth_tolerance of the column and inside its silhouette less a pixel (the object's
+///   foot), and the unmeasured column pixels the rule above leaves (a strip along the silhouette: the
+///   object's own side at grazing light, or its range shadow on the table). Such a pixel is taken
+///   when its colour is nearer the mean of the mask's pixels just above the support (up to
+///   foot_object_band over support_margin) than the mean of the support's pixels within
+///   foot_support_ring of the columns' bounding box (outside them and the mask). No colour image,
+///   or either mean from fewer than foot_min_pixels: nothing taken there.
 /// `plane_camera` is the support in the view's frame. Throws std::invalid_argument on sizes that
 /// differ or invalid settings.
 void fillToSupport(ProjectedMask& mask, const ProjectedMask& columns, const Observation& view, const Plane& plane_camera,
