@@ -1,4 +1,5 @@
 #include <tactex/perception/scene_tracker.hpp>
+#include <tactex/perception/support_columns.hpp>
 #include <tactex/models/footprint.hpp>
 #include <tactex/solvers/correspondence.hpp>
 
@@ -279,8 +280,10 @@ const PlaneFitResult& SceneTracker::start(Observation first) {
 
 ProjectedMask SceneTracker::projectedMask(const ObjectModel& model, int state) const {
   const Observation& view = observations_.at(static_cast<size_t>(state));
-  ProjectedMask out = projectAt(model.pointsAt(state), model.T_camera_obj(state), view);
-  if (settings_.fill_to_support) fillToSupport(out, model.pointsAt(state), model.T_camera_obj(state), view);
+  const std::vector<Eigen::Vector3f>& points = model.pointsAt(state);
+  const Isometry3 T_camera_obj = model.T_camera_obj(state);
+  ProjectedMask out = projectAt(points, T_camera_obj, view);
+  if (settings_.fill_to_support) fillToSupport(out, points, T_camera_obj, view);
   return out;
 }
 

@@ -21,6 +21,16 @@ struct Cell {
 
 std::int64_t key(std::int64_t i, std::int64_t j) { return (i << 32) ^ (j & 0xffffffffLL); }
 
+/// Whether the side x side square of a W x H 0/1 image with its top-left corner at (u, v) is all
+/// set (a square reaching past the image is not): one window of an erosion.
+bool squareSet(const std::vector<std::uint8_t>& image, int W, int H, int u, int v, int side) {
+  if (u < 0 || v < 0 || u + side > W || v + side > H) return false;
+  for (int b = v; b < v + side; ++b)
+    for (int a = u; a < u + side; ++a)
+      if (!image[static_cast<size_t>(b) * static_cast<size_t>(W) + static_cast<size_t>(a)]) return false;
+  return true;
+}
+
 }  // namespace
 
 Plane planeInFrame(const Plane& plane_a, const Eigen::Isometry3d& T_a_b) {
@@ -114,15 +124,7 @@ void fillToSupport(ProjectedMask& out, const ProjectedMask& below, const Observa
   int u0 = W, u1 = -1, v0 = H, v1 = -1;   // of the dark pixels
   int bu0 = W, bu1 = -1, bv0 = H, bv1 = -1;  // of the columns' pixels
   // The columns' silhouette less a pixel: it overhangs the object's by its noise.
-  const auto inner = [&](int u, int v) {
-    for (int dv = -1; dv <= 1; ++dv)
-      for (int du = -1; du <= 1; ++du) {
-        const int a = u + du, b = v + dv;
-        if (!(a >= 0 && b >= 0 && a < W && b < H && below.mask.data[static_cast<size_t>(b) * static_cast<size_t>(W) + static_cast<size_t>(a)]))
-          return false;
-      }
-    return true;
-  };
+  const auto inner = [&](int u, int v) { return squareSet(below.mask.data, W, H, u - 1, v - 1, 3); };
   const auto take = [&](size_t i) {
     out.mask.data[i] = 1;
     ++out.pixels;
@@ -146,17 +148,11 @@ void fillToSupport(ProjectedMask& out, const ProjectedMask& below, const Observa
       }
     }
   // Opening of the dark pixels by a square of min_dark_width: those within a full square of them.
-  const auto at = [&](int u, int v) {
-    return u >= 0 && v >= 0 && u < W && v < H && dark[static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u)];
-  };
   const int side = settings.min_dark_width;
   std::vector<std::uint8_t> opened(dark.size(), 0);
   for (int v = v0; v + side - 1 <= v1; ++v)  // (u, v): the square's top-left corner
     for (int u = u0; u + side - 1 <= u1; ++u) {
-      bool full = true;
-      for (int dv = 0; dv < side && full; ++dv)
-        for (int du = 0; du < side && full; ++du) full = at(u + du, v + dv);
-      if (!full) continue;
+      if (!squareSet(dark, W, H, u, v, side)) continue;
       for (int dv = 0; dv < side; ++dv)
         for (int du = 0; du < side; ++du) opened[static_cast<size_t>(v + dv) * static_cast<size_t>(W) + static_cast<size_t>(u + du)] = 1;
     }

@@ -8,7 +8,6 @@
 #include <tactex/perception/model_refinement.hpp>
 #include <tactex/perception/object_model.hpp>
 #include <tactex/perception/projection.hpp>
-#include <tactex/perception/support_columns.hpp>
 #include <tactex/perception/support_plane.hpp>
 #include <tactex/perception/tracking.hpp>
 
