@@ -31,6 +31,7 @@ tracking:
     tau_min: 0.003
     tau_sigmas: 2.0
     use_color: false
+  color_border: {band: 1, enabled: true, gap: 1, min_contrast: 24.0, min_samples: 8, window: 6}
   enlarge_below: 1000000
   enlarge_change_sets: true
   enlarge_states: 3

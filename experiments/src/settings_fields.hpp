@@ -72,6 +72,16 @@ void visitFields(V& v, PerceptionSection& s) {
 }
 
 template <class V>
+void visitFields(V& v, perception::ColorBorderSettings& s) {
+  v.value("enabled", s.enabled);
+  v.value("band", s.band);
+  v.value("gap", s.gap);
+  v.value("window", s.window);
+  v.value("min_samples", s.min_samples);
+  v.value("min_contrast", s.min_contrast);
+}
+
+template <class V>
 void visitFields(V& v, perception::TrackingSettings& s) {
   v.section("icp", [&] {
     v.value("max_iterations", s.icp.max_iterations);
@@ -130,6 +140,7 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.value("unmeasured_is_far", s.unmeasured_is_far);
   v.value("fill_to_support", s.fill_to_support);
   v.value("fill_by_color", s.fill_by_color);
+  v.section("color_border", [&] { visitFields(v, s.color_border); });
   v.value("min_moved_pixels", s.min_moved_pixels);
   v.value("min_component_pixels", s.min_component_pixels);
   v.value("max_motion", s.max_motion);

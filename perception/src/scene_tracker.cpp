@@ -20,6 +20,7 @@ std::string SceneTrackerSettings::validate() const {
   if (std::string p = tracking.validate(); !p.empty()) return "tracking: " + p;
   if (std::string p = model.validate(); !p.empty()) return "model: " + p;
   if (std::string p = projection.validate(); !p.empty()) return "projection: " + p;
+  if (std::string p = color_border.validate(); !p.empty()) return "color_border: " + p;
   if (!(support_margin >= 0.0)) return "support_margin must be >= 0";
   if (min_moved_pixels < 1) return "min_moved_pixels must be >= 1";
   if (enlarge_below < 0 || enlarge_states < 1) return "enlarge_below must be >= 0 and enlarge_states >= 1";
@@ -284,6 +285,8 @@ ProjectedMask SceneTracker::projectedMask(const ObjectModel& model, int state) c
   const Isometry3 T_camera_obj = model.T_camera_obj(state);
   ProjectedMask out = projectAt(points, T_camera_obj, view);
   if (settings_.fill_to_support) fillToSupport(out, points, T_camera_obj, view);
+  if (settings_.color_border.enabled && view.frame.color.sameSize(view.width(), view.height()))
+    settleBorderByColor(out, view.frame.color, view.frame.depth, settings_.color_border);
   return out;
 }
 

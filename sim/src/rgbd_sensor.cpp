@@ -100,6 +100,7 @@ void RgbdSensor::render(std::uint64_t frame_index, double time, RgbdFrame& frame
   const float ambient = static_cast<float>(settings_.ambient);
   const RayHit* hit = hits_.data.data();
   const float* quantiles = normalQuantileTable();
+  shaded_.resize(hits_.size());
 
   // What the sensor could measure at pixel i, noise-free: shadows, dropouts, range limits.
   auto measurable = [&](const RayHit& h) {
@@ -120,15 +121,13 @@ void RgbdSensor::render(std::uint64_t frame_index, double time, RgbdFrame& frame
       frame.instance.data[i] = surface_masks_[s];
       const Rgb8 base = surface_colors_[s];
       if (s == 0) {
-        frame.color.data[i] = base;
+        shaded_[i] = Eigen::Vector3f(base.r, base.g, base.b);
         frame.status.data[i] = DepthStatus::kNoMeasurement;
         frame.depth.data[i] = 0.0f;
         continue;
       }
       const float shade = ambient + (1.0f - ambient) * std::max(0.0f, h.normal.dot(light));
-      frame.color.data[i] = Rgb8{static_cast<std::uint8_t>(base.r * shade + 0.5f),
-                                 static_cast<std::uint8_t>(base.g * shade + 0.5f),
-                                 static_cast<std::uint8_t>(base.b * shade + 0.5f)};
+      shaded_[i] = Eigen::Vector3f(base.r, base.g, base.b) * shade;
 
       DepthStatus status = measurable(h);
       float z = h.z;
@@ -171,6 +170,47 @@ void RgbdSensor::render(std::uint64_t frame_index, double time, RgbdFrame& frame
       frame.status.data[i] = status;
       frame.depth.data[i] = status == DepthStatus::kValid ? z : 0.0f;
     }
+  }
+  finishColor(frame_index, frame.color);
+}
+
+void RgbdSensor::finishColor(std::uint64_t frame_index, Image<Rgb8>& color) {
+  const int W = camera_.K.width, H = camera_.K.height;
+  const bool noisy = spec_.noise == SensorSpec::Noise::kKinect;
+  const double sigma = noisy ? settings_.noise.color_blur_sigma_px : 0.0;
+  const float noise = noisy ? static_cast<float>(settings_.noise.color_noise_sigma) : 0.0f;
+  if (sigma > 0.0) {
+    // Separable Gaussian, truncated at 3 sigma, edges clamped.
+    const int radius = static_cast<int>(std::ceil(3.0 * sigma));
+    std::vector<float> weights(static_cast<size_t>(2 * radius + 1));
+    float total = 0.0f;
+    for (int k = -radius; k <= radius; ++k)
+      total += weights[static_cast<size_t>(k + radius)] = static_cast<float>(std::exp(-0.5 * k * k / (sigma * sigma)));
+    for (float& w : weights) w /= total;
+    blurred_.assign(shaded_.size(), Eigen::Vector3f::Zero());
+    for (int v = 0; v < H; ++v)  // along rows: shaded_ -> blurred_
+      for (int u = 0; u < W; ++u) {
+        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+        for (int k = -radius; k <= radius; ++k)
+          sum += weights[static_cast<size_t>(k + radius)] * shaded_[static_cast<size_t>(v) * W + std::clamp(u + k, 0, W - 1)];
+        blurred_[static_cast<size_t>(v) * W + u] = sum;
+      }
+    for (int v = 0; v < H; ++v)  // along columns: blurred_ -> shaded_
+      for (int u = 0; u < W; ++u) {
+        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+        for (int k = -radius; k <= radius; ++k)
+          sum += weights[static_cast<size_t>(k + radius)] * blurred_[static_cast<size_t>(std::clamp(v + k, 0, H - 1)) * W + u];
+        shaded_[static_cast<size_t>(v) * W + u] = sum;
+      }
+  }
+  const std::uint64_t key = frameKey(settings_.seed, Stream::kColorNoise, frame_index);
+  const float* quantiles = normalQuantileTable();
+  for (size_t i = 0; i < shaded_.size(); ++i) {
+    Eigen::Vector3f c = shaded_[i];
+    if (noise > 0.0f)
+      for (int k = 0; k < 3; ++k) c[k] += noise * toStandardNormal(pixelHash(key, 3 * i + static_cast<size_t>(k)), quantiles);
+    const auto level = [](float x) { return static_cast<std::uint8_t>(std::clamp(x, 0.0f, 255.0f) + 0.5f); };
+    color.data[i] = Rgb8{level(c[0]), level(c[1]), level(c[2])};
   }
 }
 

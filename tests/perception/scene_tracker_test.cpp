@@ -475,14 +475,20 @@ Fill fillScores(const Image<std::uint8_t>& mask, const Image<std::uint8_t>& trut
   return {static_cast<double>(hit) / static_cast<double>(t), static_cast<double>(fp) / static_cast<double>(t), dark};
 }
 
-/// Pushes object 0 of `scene` twice and scores its last-state mask with and without a rule
-/// (fill_to_support by default).
-std::array<Fill, 2> pushedTwice(const Scene& scene, const char* what, bool SceneTrackerSettings::*rule = &SceneTrackerSettings::fill_to_support) {
+/// A rule of the segmentation masks, on or off. The fill's rules are measured without the colour
+/// border, which would settle what they leave along the silhouette.
+using Rule = void (*)(SceneTrackerSettings&, bool);
+void fillRule(SceneTrackerSettings& s, bool on) { s.fill_to_support = on, s.color_border.enabled = false; }
+void fillByColorRule(SceneTrackerSettings& s, bool on) { s.fill_by_color = on, s.color_border.enabled = false; }
+void colorBorderRule(SceneTrackerSettings& s, bool on) { s.color_border.enabled = on; }
+
+/// Pushes object 0 of `scene` twice and scores its last-state mask with and without a rule.
+std::array<Fill, 2> pushedTwice(const Scene& scene, const char* what, Rule rule = fillRule) {
   std::array<Fill, 2> out;
   for (const bool fill : {true, false}) {
     World world(scene);
     SceneTrackerSettings settings;
-    settings.*rule = fill;
+    rule(settings, fill);
     SceneTracker tracker(world.camera(), settings);
     EXPECT_EQ(tracker.start(world.observe()).status, PlaneFitStatus::kOk);
     world.push(0, 0.0, 0.03, 0.0);
@@ -518,10 +524,8 @@ TEST(SceneTracker, ATallBoxsFaceAtGrazingLightIsFilledDownToTheTable) {
   EXPECT_LE(on.false_positives, off.false_positives + 0.01);
 }
 
-TEST(SceneTracker, ARoundedStonesSidesAreNotExtendedOverTheTableInFrontOfIt) {
-  // The tabletop's stone (a superquadric, 12 x 9 x 7 cm) bulges: under its widest rim its sides curve
-  // in. The columns from that rim pass in front of the table, which the view measures there: they
-  // take no pixel whose point is on the support.
+/// The tabletop's stone (a superquadric, 12 x 9 x 7 cm, grey) alone on the table, turned by 15 deg.
+Scene stoneScene() {
   Scene scene = test::singleBoxScene(kBox);
   SceneObject& stone = scene.objects[0];
   stone.shape.type = ShapeSpec::Type::kSuperquadric;
@@ -529,8 +533,15 @@ TEST(SceneTracker, ARoundedStonesSidesAreNotExtendedOverTheTableInFrontOfIt) {
   stone.shape.e = {0.6, 0.8};
   stone.mesh = makeSuperquadric(stone.shape.a, stone.shape.e);
   stone.T_world_object = fromPose2({0.0, 0.0, 15.0 * kDeg}, restingHeight(stone.mesh, 0.0));
+  stone.color = {100, 100, 90};
   scene.sensor.noise = SensorSpec::Noise::kKinect;
-  const auto [on, off] = pushedTwice(scene, "a rounded stone");
+  return scene;
+}
+
+TEST(SceneTracker, ARoundedStonesSidesAreNotExtendedOverTheTableInFrontOfIt) {
+  // The stone bulges: under its widest rim its sides curve in. The columns from that rim pass in
+  // front of the table, which the view measures there: they take no pixel whose point is on the support.
+  const auto [on, off] = pushedTwice(stoneScene(), "a rounded stone");
   EXPECT_GE(on.recall, off.recall - 0.005);
   EXPECT_LE(on.false_positives, off.false_positives + 0.01);
   EXPECT_LE(on.false_positives, 0.03);
@@ -542,9 +553,27 @@ TEST(SceneTracker, ACansFootIsToldFromTheTableByItsColour) {
   // those whose colour is the can's (fill_by_color).
   Scene scene = cylinderScene(0.033, 0.12);
   scene.objects[0].color = {40, 110, 200};
-  const auto [on, off] = pushedTwice(scene, "a can's foot", &SceneTrackerSettings::fill_by_color);
+  const auto [on, off] = pushedTwice(scene, "a can's foot", fillByColorRule);
   EXPECT_GE(on.recall, off.recall + 0.005);
   EXPECT_LE(on.false_positives, off.false_positives + 0.002);
+}
+
+TEST(SceneTracker, ASegmentationsBorderIsSettledOnTheColourImage) {
+  // The projection's silhouette is off by the splats and the depth edges' noise (mixed pixels along
+  // a rounded stone's rim, the can's sides at grazing light); the colour camera's edge is a pixel
+  // sharp (blurred by 0.7 px, noisy). Settled on it (color_border), the masks gain recall at no more
+  // than a few false pixels. Measured: stone recall 0.969 -> 1 (false positives 0.0026 -> 0.0052),
+  // can 0.962 -> 1 (0.0030 -> 0).
+  Scene can = cylinderScene(0.033, 0.12);
+  can.objects[0].color = {40, 110, 200};
+  for (const auto& [scene, what] : {std::pair{stoneScene(), "a stone's border"}, std::pair{can, "a can's border"}}) {
+    const auto [on, off] = pushedTwice(scene, what, colorBorderRule);
+    EXPECT_GE(on.recall, 0.99) << what;
+    EXPECT_GE(on.recall, off.recall) << what;
+    EXPECT_LE(on.false_positives, 0.01) << what;
+    EXPECT_LE(on.false_positives, off.false_positives + 0.005) << what;
+    EXPECT_GE(on.recall - on.false_positives, off.recall - off.false_positives + 0.01) << what;
+  }
 }
 
 TEST(SceneTracker, EmptyAndAllInvalidViewsDoNotCrash) {

@@ -265,6 +265,54 @@ TEST(RgbdSensor, MovedObjectsMoveInTheImage) {
   EXPECT_THROW(sensor.setObjectPoses({}), std::invalid_argument);
 }
 
+TEST(RgbdSensor, ColourIsBlurredAcrossEdgesAndNoisyFrameByFrame) {
+  // A box on the table: the colour camera spreads the box's silhouette over its neighbours, and its
+  // noise changes frame by frame with the sigma the settings give; the ideal sensor's colour is crisp.
+  const Scene scene = test::singleBoxScene({0.1, 0.1, 0.1});
+  RgbdSensor noisy(scene, seeded(5)), ideal(withNoise(scene, SensorSpec::Noise::kNone), seeded(5));
+  const RgbdFrame a = noisy.render(0), b = noisy.render(1), crisp = ideal.render(0);
+  ASSERT_EQ(a.instance.data, crisp.instance.data);
+  EXPECT_EQ(crisp.color.data, ideal.render(1).color.data);
+  const auto gap = [](const Rgb8& x, const Rgb8& y) {
+    return std::sqrt(std::pow(x.r - y.r, 2.0) + std::pow(x.g - y.g, 2.0) + std::pow(x.b - y.b, 2.0));
+  };
+  // Noise: on the table's pixels far from the box (8 px of table all around), two frames differ by
+  // sqrt(2) sigma per channel.
+  const double sigma = RgbdSensorSettings{}.noise.color_noise_sigma;
+  double sum2 = 0.0;
+  size_t calm = 0;
+  const auto tableAround = [&](int u, int v, int r) {
+    for (int dv = -r; dv <= r; ++dv)
+      for (int du = -r; du <= r; ++du)
+        if (!a.instance.contains(u + du, v + dv) || a.instance(u + du, v + dv) != 0 || a.depth(u + du, v + dv) == 0.0f) return false;
+    return true;
+  };
+  for (int v = 8; v < a.height() - 8; v += 2)
+    for (int u = 8; u < a.width() - 8; u += 2) {
+      if (!tableAround(u, v, 8)) continue;
+      ++calm;
+      const Rgb8 x = a.color(u, v), y = b.color(u, v);
+      sum2 += std::pow(x.r - y.r, 2.0) + std::pow(x.g - y.g, 2.0) + std::pow(x.b - y.b, 2.0);
+      if (calm > 2000) break;
+    }
+  ASSERT_GT(calm, 1000u);
+  EXPECT_NEAR(std::sqrt(sum2 / (3.0 * static_cast<double>(calm)) / 2.0), sigma, 0.25 * sigma);
+  // Blur: a box pixel beside the table (a clean vertical edge) takes about a fifth of the table's
+  // colour (sigma 0.7 px: the neighbouring column's weight is 0.21), and stays nearer the box's.
+  size_t edges = 0, mixed = 0;
+  for (int v = 1; v < a.height() - 1; ++v)
+    for (int u = 1; u < a.width() - 1; ++u) {
+      if (crisp.instance(u, v) != 1 || crisp.instance(u + 1, v) != 0 || crisp.depth(u + 1, v) == 0.0f) continue;
+      if (crisp.instance(u - 1, v) != 1 || crisp.instance(u + 2, v) != 0) continue;  // a clean vertical edge
+      ++edges;
+      const Rgb8 object = crisp.color(u - 1, v), table = crisp.color(u + 2, v);
+      const double off = gap(a.color(u, v), object) / gap(object, table);
+      mixed += off > 0.1 && off < 0.35 && gap(a.color(u, v), table) > gap(a.color(u, v), object);
+    }
+  ASSERT_GT(edges, 20u);
+  EXPECT_GE(static_cast<double>(mixed) / static_cast<double>(edges), 0.8) << mixed << " of " << edges;
+}
+
 TEST(NoiseModel, SplitAddsUpToSigma) {
   NoiseSettings settings;
   for (double z : {0.6, 1.0, 2.0, 3.5}) {

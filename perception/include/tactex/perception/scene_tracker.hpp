@@ -5,6 +5,7 @@
 
 #include <tactex/perception/candidates.hpp>
 #include <tactex/perception/change_sets.hpp>
+#include <tactex/perception/color_border.hpp>
 #include <tactex/perception/model_refinement.hpp>
 #include <tactex/perception/object_model.hpp>
 #include <tactex/perception/projection.hpp>
@@ -33,6 +34,8 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   bool fill_by_color = true;  // ... and where depth cannot decide (the object's foot at the support's
                               // height, unmeasured strips along its silhouette), a column pixel whose
                               // colour is nearer the object's just above than the support's around
+  ColorBorderSettings color_border;  // segmentation masks' borders settled by the colour image
+                                     // (settleBorderByColor); tracking does not use them
   double support_margin = 0.008;  // m: points this close to the plane are support, never matched by ICP
   bool unmeasured_is_far = true;  // a pixel no frame of a view measured, whose ray passes beyond the
                                   // support (nothing in range, not a shadow): the other view's point
@@ -148,7 +151,8 @@ class SceneTracker {
   const CandidateResult& candidates() const { return candidates_; }  // of the first state
 
   /// The model's mask in `state` by projection (thesis Sec. 3.4), occlusion-tested against that view;
-  /// with fill_to_support, completed below the model down to the support (fillToSupport). The
+  /// with fill_to_support, completed below the model down to the support (fillToSupport); with
+  /// color_border.enabled, its border settled on the view's colour image (settleBorderByColor). The
   /// segmentation: tracking itself uses what the model holds only.
   ProjectedMask projectedMask(const ObjectModel& model, int state) const;
   /// The pixels of the view of `state` that see the object's surface where the pose chain puts it:

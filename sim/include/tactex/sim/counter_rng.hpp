@@ -16,7 +16,7 @@ inline std::uint64_t mix64(std::uint64_t x) {
 }
 
 /// Named independent streams of draws.
-enum class Stream : std::uint64_t { kStaticNoise = 1, kTemporalNoise = 2, kEdgeFlicker = 3 };
+enum class Stream : std::uint64_t { kStaticNoise = 1, kTemporalNoise = 2, kEdgeFlicker = 3, kColorNoise = 4 };
 
 /// Key of one (seed, stream, frame): hoisted out of per-pixel loops.
 inline std::uint64_t frameKey(std::uint64_t seed, Stream stream, std::uint64_t frame) {

@@ -14,6 +14,11 @@ struct NoiseSettings {
   double edge_flicker_probability = 0.5;  // per frame, chance an edge pixel shows the other side
   double edge_jump_min = 0.01;         // m, smallest depth jump that makes a discontinuity
   double edge_jump_relative = 0.02;    // jump threshold also >= this fraction of the depth
+  // The colour camera's own imperfections: its optics and demosaicing spread an edge over a pixel or
+  // two (a Gaussian blur), and its sensor adds noise per frame. Without them a colour image's edges
+  // would coincide pixel for pixel with the ground-truth instance mask, cast by the same rays.
+  double color_blur_sigma_px = 0.7;    // px, Gaussian point spread of the colour image
+  double color_noise_sigma = 2.0;      // 8-bit levels per channel, per frame
 
   /// "" when usable, else what is wrong.
   const char* validate() const {
@@ -23,6 +28,8 @@ struct NoiseSettings {
     if (!(edge_flicker_probability >= 0.0 && edge_flicker_probability <= 1.0))
       return "edge_flicker_probability must be in [0, 1]";
     if (!(edge_jump_min > 0.0 && edge_jump_relative >= 0.0)) return "edge jump thresholds must be positive";
+    if (!(color_blur_sigma_px >= 0.0 && color_blur_sigma_px <= 5.0)) return "color_blur_sigma_px must be in [0, 5]";
+    if (!(color_noise_sigma >= 0.0 && color_noise_sigma <= 64.0)) return "color_noise_sigma must be in [0, 64]";
     return "";
   }
 };

@@ -49,6 +49,9 @@ class RgbdSensor {
   const std::vector<std::uint16_t>& maskValues() const { return mask_values_; }
 
  private:
+  /// The colour image from shaded_: the camera's blur and noise (NoiseSettings), when it is noisy.
+  void finishColor(std::uint64_t frame_index, Image<Rgb8>& color);
+
   PinholeCamera camera_;
   SensorSpec spec_;
   RgbdSensorSettings settings_;
@@ -60,6 +63,7 @@ class RgbdSensor {
   // Noise split tabulated over z-depth in kNoiseTableStep bins (noise_model.hpp).
   static constexpr double kNoiseTableStep = 0.001;  // m
   std::vector<float> static_sigma_, temporal_sigma_;
+  std::vector<Eigen::Vector3f> shaded_, blurred_;  // the colour before the camera's blur and noise (reused)
 };
 
 }  // namespace tactex::sim
