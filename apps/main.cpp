@@ -284,6 +284,8 @@ int main(int argc, char** argv) {
   rocks_cmd->add_option("--footprint-stride", rocks.footprint_stride,
                         "The fit also takes the terrain footprint of every this-th point (0: none)")
       ->capture_default_str();
+  rocks_cmd->add_flag("!--no-enclose-points", rocks.enclose_points,
+                      "Keep the superquadric fit's own semi-axes (default: raised to the fitted points' extents)");
 
   auto* sweep_cmd = app.add_subcommand("sweep", "Parameter sweeps: run a sweep file's trials in worker processes, merge them into CSV");
   sweep_cmd->require_subcommand(1);

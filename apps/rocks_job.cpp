@@ -110,7 +110,8 @@ RocksSummary runTerrains(const RocksOptions& options) {
               {"surface_distance_median_m", optionalMetric(pooled.surface_distance_median)},
               {"fit", {{"size_error_median", pooled.size_error_median}, {"center_error_median_m", pooled.center_error_median},
                        {"size_error_full_view_median", pooled.size_error_full_view_median},
-                       {"error_function", options.fit_error}, {"footprint_stride", options.footprint_stride}}},
+                       {"error_function", options.fit_error}, {"footprint_stride", options.footprint_stride},
+                       {"enclose_points", options.enclose_points}}},
               {"terrains", terrains},
               {"perception_s", pooled.perception_s},
               {"time_split_s", timeJson(pooled)},
@@ -134,7 +135,7 @@ json detectionsJson(const experiments::RockPerceptionResult& result, const exper
                            {"pixels", d.contour.points.size()}}},
               {"region_pixels", std::count(d.region.data.begin(), d.region.data.end(), 1)},
               {"superquadric", {{"status", solvers::toString(d.fit.status)}, {"a_m", vec3(q.a)},
-                                {"e", {q.e.x(), q.e.y()}}, {"center_m", vec3(q.T_world_sq.translation())},
+                                {"fitted_a_m", vec3(d.fit.fitted_a)}, {"e", {q.e.x(), q.e.y()}}, {"center_m", vec3(q.T_world_sq.translation())},
                                 {"rotation_axis_angle", vec3(aa.axis() * aa.angle())},
                                 {"rms_radial_m", d.fit.rms_radial_distance}, {"iterations", d.fit.iterations}}},
               {"rock", ds.rock >= 0 ? json(scene.rocks[static_cast<size_t>(ds.rock)].id) : json(nullptr)},
@@ -172,6 +173,7 @@ RocksSummary runTerrain(const RocksOptions& options) {
   settings.perception.surfaces = settings.model == experiments::RockModel::kSurface;
   settings.perception.fit.error = solvers::superquadricErrorFromString(options.fit_error).value();  // validated
   settings.perception.footprint_stride = options.footprint_stride;
+  settings.perception.fit.enclose_points = options.enclose_points;
   sim::SimulatedRockSite site(scene);
   settings.grasp.jaw_radius = site.gripper().jaw_radius;
   settings.grasp.open_angle = site.gripper().open_angle;
@@ -341,7 +343,8 @@ RocksSummary runTerrain(const RocksOptions& options) {
         {"fit", {{"size_error_median", scores.size_error_median}, {"center_error_median_m", scores.center_error_median},
                  {"size_error_full_view_median", scores.size_error_full_view_median},
                  {"error_function", solvers::toString(settings.perception.fit.error)},
-                 {"footprint_stride", settings.perception.footprint_stride}}},
+                 {"footprint_stride", settings.perception.footprint_stride},
+                 {"enclose_points", settings.perception.fit.enclose_points}}},
         {"rocks", rocks},
         {"detections", detections},
         {"features", {{"regions", result.features.regions.size()}, {"shadow_pixels", feature_pixels[0]},

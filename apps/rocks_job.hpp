@@ -26,6 +26,7 @@ struct RocksOptions {
   std::string model = "superquadric";  // or surface: deformable surfaces too (rock paper Sec. 4)
   std::string fit_error = "solina-bajcsy";  // the superquadric's error function: paper, solina-bajcsy or radial
   int footprint_stride = experiments::RockPerceptionSettings{}.footprint_stride;  // RockPerceptionSettings
+  bool enclose_points = experiments::RockPerceptionSettings{}.fit.enclose_points;  // SuperquadricFitSettings
   bool pictures = true;
   std::string validate() const;
 };

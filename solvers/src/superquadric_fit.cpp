@@ -533,6 +533,16 @@ double radialDistance(const Superquadric& sq, const Eigen::Vector3d& p_world) {
   return r * (1.0 - std::pow(insideOutsideLocal(sq, P), -0.5 * sq.e[0]));
 }
 
+Superquadric enclosePoints(const Superquadric& sq, const std::vector<Eigen::Vector3d>& points_world) {
+  Superquadric out = sq;
+  const Isometry3 T_sq_world = sq.T_world_sq.inverse();
+  for (const Eigen::Vector3d& p : points_world) {
+    if (!p.allFinite()) continue;
+    out.a = out.a.cwiseMax((T_sq_world * p).cwiseAbs());
+  }
+  return out;
+}
+
 const char* toString(SuperquadricError error) {
   switch (error) {
     case SuperquadricError::kPaper:
@@ -580,14 +590,30 @@ std::string SuperquadricFitSettings::validate() const {
   return "";
 }
 
+namespace {
+
+/// The fit's semi-axes kept in fitted_a; with enclose_points, raised to the points' extents.
+SuperquadricFit enclosing(SuperquadricFit result, const std::vector<Eigen::Vector3d>& points_world,
+                          const SuperquadricFitSettings& settings) {
+  result.fitted_a = result.superquadric.a;
+  if (settings.enclose_points && result.status != SuperquadricFitStatus::kTooFewPoints &&
+      result.status != SuperquadricFitStatus::kFailed) {
+    result.superquadric = enclosePoints(result.superquadric, points_world);
+    result.superquadric.a = result.superquadric.a.cwiseMin(settings.max_size);
+  }
+  return result;
+}
+
+}  // namespace
+
 SuperquadricFit fitSuperquadric(const std::vector<Eigen::Vector3d>& points_world,
                                 const SuperquadricFitSettings& settings) {
-  return fit(points_world, nullptr, settings);
+  return enclosing(fit(points_world, nullptr, settings), points_world, settings);
 }
 
 SuperquadricFit fitSuperquadric(const std::vector<Eigen::Vector3d>& points_world, const Superquadric& initial,
                                 const SuperquadricFitSettings& settings) {
-  return fit(points_world, &initial, settings);
+  return enclosing(fit(points_world, &initial, settings), points_world, settings);
 }
 
 namespace detail {

@@ -1,6 +1,7 @@
 // The rock perception chain on flat sand with rocks placed in code: a large rock's contour, stopped
 // short of its far side by the centre force about an off-centre start, is grown again from the
-// object's centre and covers the rock.
+// object's centre and covers the rock; a small rock's object is cut again at the sand around it; the
+// superquadrics' semi-axes are raised to the extents their points show.
 
 #include <tactex/experiments/rock_perception.hpp>
 #include <tactex/sim/rock_site.hpp>
@@ -8,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 
 namespace tactex::experiments {
@@ -88,6 +90,44 @@ TEST(RockPerception, ASmallRocksObjectIsCutAgainAtTheSandAroundIt) {
   }
   EXPECT_EQ(cases, 4);
   EXPECT_GE(improved, 1);
+}
+
+TEST(RockPerception, ARocksSuperquadricHoldsTheExtentsItsPointsShow) {
+  // Irregular rocks (6 % bumps) of 3-7 cm, 10-25 % buried, at several yaws. The fit to the visible
+  // top and its footprints passes through the bumps and its volume factor pulls the unseen side in:
+  // its semi-axes fall short of the exposed part's extents. Raised to the points' extents
+  // (enclose_points, the default), the size error falls; the fit underneath is the same.
+  double sum_on = 0.0, sum_off = 0.0;
+  int cases = 0;
+  const std::array<Eigen::Vector3d, 4> sizes = {Eigen::Vector3d(0.035, 0.025, 0.02), Eigen::Vector3d(0.02, 0.016, 0.014),
+                                                Eigen::Vector3d(0.028, 0.028, 0.018), Eigen::Vector3d(0.016, 0.012, 0.011)};
+  for (size_t k = 0; k < sizes.size(); ++k) {
+    test::RockPlacement p;
+    p.a = sizes[k];
+    p.yaw = 0.4 * static_cast<double>(k);
+    p.burial = 0.1 + 0.05 * static_cast<double>(k);
+    p.irregularity = 0.06;
+    sim::SimulatedRockSite site(test::flatTerrain({p}, 20 + k));
+    const RangeImage image = site.capture();
+    RockPerceptionSettings off;
+    off.fit.enclose_points = false;
+    const RockPerceptionResult fitted = perceiveRocks(image, site.geometry(), off);
+    const RockPerceptionResult enclosed = perceiveRocks(image, site.geometry());
+    const RockPerceptionScores without = scoreRockPerception(fitted, site.initialScene(), site.lastRockIds(), {}, off.fit);
+    const RockPerceptionScores with = scoreRockPerception(enclosed, site.initialScene(), site.lastRockIds());
+    ASSERT_FALSE(with.detections.empty()) << k;
+    ASSERT_FALSE(without.detections.empty()) << k;
+    ASSERT_TRUE(with.detections.front().matched && without.detections.front().matched) << k;
+    const solvers::SuperquadricFit& f = enclosed.detections.front().fit;
+    EXPECT_TRUE(f.fitted_a.isApprox(fitted.detections.front().fit.superquadric.a, 1e-9)) << k;
+    EXPECT_TRUE((f.superquadric.a.array() >= f.fitted_a.array() - 1e-12).all()) << k;
+    const double on = with.detections.front().size_error, off_error = without.detections.front().size_error;
+    std::printf("rock %zu (%.1f cm long): size error %.3f fitted, %.3f enclosing its points\n", k, 200.0 * p.a.x(), off_error, on);
+    sum_on += on, sum_off += off_error, ++cases;
+  }
+  ASSERT_EQ(cases, 4);
+  EXPECT_LT(sum_on / cases, sum_off / cases - 0.05);
+  EXPECT_LT(sum_on / cases, 0.12);
 }
 
 }  // namespace

@@ -308,6 +308,76 @@ INSTANTIATE_TEST_SUITE_P(Superquadric, SuperquadricFitSweep, testing::ValuesIn(a
 
 // --- The definitions ------------------------------------------------------------------------------------
 
+TEST(SuperquadricFit, EnclosePointsRaisesOnlyTheSemiAxesThePointsExceed) {
+  std::mt19937_64 rng(7);
+  Superquadric sq;
+  sq.a = Vec3(0.02, 0.03, 0.01);
+  sq.e = Eigen::Vector2d(0.5, 1.2);
+  sq.T_world_sq = randomPose(rng);
+  // In the superquadric's frame: beyond a1 along x, within a2 along y, beyond a3 below; a NaN.
+  const std::vector<Vec3> local = {{0.025, 0.0, 0.0}, {0.0, -0.01, 0.0}, {0.001, 0.002, -0.015}, {-0.01, 0.02, 0.005}};
+  std::vector<Vec3> points;
+  for (const Vec3& p : local) points.push_back(sq.T_world_sq * p);
+  points.push_back(Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+  const Superquadric out = enclosePoints(sq, points);
+  EXPECT_NEAR(out.a.x(), 0.025, 1e-12);
+  EXPECT_NEAR(out.a.y(), 0.03, 1e-12);
+  EXPECT_NEAR(out.a.z(), 0.015, 1e-12);
+  EXPECT_EQ(out.e, sq.e);
+  EXPECT_TRUE(out.T_world_sq.isApprox(sq.T_world_sq, 1e-15));
+  EXPECT_EQ(enclosePoints(sq, {}).a, sq.a);
+}
+
+/// `points` of a superquadric centred at `centre`, moved along the ray from it by 1 + amplitude
+/// sin(3 azimuth) cos(2 elevation): a bumpy rock the shape model cannot follow.
+std::vector<Vec3> bumped(std::vector<Vec3> points, const Vec3& centre, double amplitude) {
+  for (Vec3& p : points) {
+    const Vec3 d = p - centre;
+    const double azimuth = std::atan2(d.y(), d.x()), elevation = std::atan2(d.z(), std::hypot(d.x(), d.y()));
+    p = centre + d * (1.0 + amplitude * std::sin(3.0 * azimuth) * std::cos(2.0 * elevation));
+  }
+  return points;
+}
+
+TEST(SuperquadricFitComparison, EnclosingAFitToATopViewRecoversTheExtentsItSees) {
+  // A rock-like superquadric standing upright, seen from above (its top half, down to the widest
+  // part all round), 0.3 mm noise; then the same with 12 % bumps. The horizontal extents are seen end
+  // to end. On the smooth one Solina-Bajcsy's fit is right and raising its semi-axes to the points'
+  // extents (enclose_points) costs the noise's extremes; on the bumpy one the fit passes through the
+  // bumps, short of the extents, and enclosing brings them back.
+  Superquadric truth;
+  truth.a = Vec3(0.03, 0.02, 0.015);
+  truth.e = Eigen::Vector2d(0.7, 0.9);
+  truth.T_world_sq.translation() = Vec3(0.1, -0.05, 0.02);
+  const Vec3 centre = truth.T_world_sq.translation();
+  for (const double amplitude : {0.0, 0.12}) {
+    std::mt19937_64 rng(11);
+    const std::vector<Vec3> points = withNoise(bumped(sampleTruth(truth, 1500, true, rng), centre, amplitude), 0.0003, rng);
+    // The true half-extents along x and y: of the whole bumpy surface, noise-free.
+    const std::vector<Vec3> surface = bumped(sampleTruth(truth, 6000, false, rng), centre, amplitude);
+    Vec3 extent = Vec3::Zero();
+    for (const Vec3& p : surface) extent = extent.cwiseMax((p - centre).cwiseAbs());
+    SuperquadricFitSettings settings;
+    const SuperquadricFit fitted = fitSuperquadric(points, settings);
+    settings.enclose_points = true;
+    const SuperquadricFit enclosed = fitSuperquadric(points, settings);
+    ASSERT_EQ(enclosed.status, fitted.status);
+    EXPECT_TRUE(enclosed.fitted_a.isApprox(fitted.superquadric.a, 1e-12));  // the same fit underneath
+    EXPECT_TRUE(enclosed.superquadric.T_world_sq.isApprox(fitted.superquadric.T_world_sq, 1e-12));
+    const std::array<int, 3> match = matchAxes(truth, enclosed.superquadric);
+    for (int k = 0; k < 2; ++k) {
+      const int j = match[static_cast<size_t>(k)];
+      const double before = fitted.superquadric.a[j] / extent[k] - 1.0, after = enclosed.superquadric.a[j] / extent[k] - 1.0;
+      std::printf("  bumps %.2f, semi-axis %d against the extent: fitted %+.3f, enclosed %+.3f\n", amplitude, k, before, after);
+      EXPECT_GE(enclosed.superquadric.a[j], fitted.superquadric.a[j]);
+      EXPECT_LE(std::abs(after), 0.04) << amplitude << " " << k;
+      if (amplitude > 0.0) {
+        EXPECT_LT(std::abs(after), std::abs(before) - 0.03) << k;
+      }
+    }
+  }
+}
+
 TEST(SuperquadricFit, InsideOutsideFollowsMakeSuperquadricsConvention) {
   // makeSuperquadric's vertices are on F = 1 (z north-south with e1, x and y with e2), for a pinched
   // shape whose exponents tell the axes apart; scaling a point about the centre by s gives F = s^(2/e1)

@@ -36,8 +36,9 @@ struct RockCycleSettings {
   RockModel model = RockModel::kSuperquadric;
   planning::ClamshellGraspSettings grasp = [] {  // jaw_radius and open_angle come from the gripper
     planning::ClamshellGraspSettings g;
-    g.min_size = 0.015;  // m: perceived extents run ~20 % below the true ones (rocks.md, superquadric size
-                         // error median 0.20), so a 2 cm rock often looks 1.6-1.9 cm
+    g.min_size = 0.015;  // m: the fits' own extents, which the planner uses (plan_on_fitted_surface), run
+                         // ~20 % below the true ones (rocks.md: size error median 0.18 without
+                         // enclose_points), so a 2 cm rock often looks 1.6-1.9 cm
     g.sink = 0.01;       // m into the sand past the first contact (rocks.md: the cycle's grasps)
     return g;
   }();
@@ -47,6 +48,10 @@ struct RockCycleSettings {
   SandSettings sand;                // the measured sand the jaws are lowered onto
   double obstacle_depth = 0.0;       // m: neighbours' models are flattened below the measured sand less this
   int model_rings = 12;             // superquadric obstacle meshes: rings x 2 rings segments
+  bool plan_on_fitted_surface = true;  // the grasps are planned on each fit's own surface (fitted_a), not
+                                       // on the semi-axes raised to the points' extents (enclose_points):
+                                       // the planner's sizes, margins and clearance were set on it; with the
+                                       // enclosing ones the cycle lifted 110 of 126 rocks, not 121 (rocks.md)
   std::string validate() const;     // "" when usable
 };
 

@@ -27,6 +27,9 @@ struct RockPerceptionSettings {
     // Solina-Bajcsy (the solver's default). kRadial halves the gap to the full-view reference in the
     // median size error but overgrows some fits, and the cycle's grasp success falls below 90 %
     // (notebooks_docs/rocks.md, "The points fitted"); `tactex rocks --fit-error radial` runs it.
+    // The fitted semi-axes are raised to the extents the points show along them (our addition; the
+    // fit lies inside its partial view): `tactex rocks --no-enclose-points` keeps the fit's own.
+    f.enclose_points = true;
     return f;
   }();
   int min_region_points = 30;  // contours enclosing fewer measured points are dropped, not fitted

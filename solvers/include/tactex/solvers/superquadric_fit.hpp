@@ -34,6 +34,13 @@ double insideOutside(const Superquadric& sq, const Eigen::Vector3d& p_world);
 /// where the ray meets the surface at a right angle: a sphere, the tips of the axes).
 double radialDistance(const Superquadric& sq, const Eigen::Vector3d& p_world);
 
+/// `sq` with each semi-axis raised, where it falls short, to the largest |coordinate| along that axis
+/// of the finite `points_world` in its frame: the superquadric's box then holds the points (its
+/// centre, axes and exponents unchanged). A fit to a partial view lies inside what it fitted (the
+/// surface passes through the middle of the points' noise and bumps; Solina-Bajcsy's volume factor
+/// pulls the unseen side in), so its semi-axes fall short of the extents the points themselves show.
+Superquadric enclosePoints(const Superquadric& sq, const std::vector<Eigen::Vector3d>& points_world);
+
 /// The error function minimised over the points p_i.
 enum class SuperquadricError {
   kPaper,        // rock paper Eq. (6): E = sum_i (F(p_i) - 1)^2. F - 1 is ~(2 / e1) (radial distance) /
@@ -75,6 +82,10 @@ struct SuperquadricFitSettings {
   size_t start_points = 300;                // the runs from the starts use every k-th point (at most this
                                             // many), the best result is then refined on all points (a few
                                             // iterations); 0: every run on all points
+  bool enclose_points = false;              // true: the fitted semi-axes are then raised to the points'
+                                            // extents along them (enclosePoints, at most max_size): what
+                                            // the fit returns holds what it fitted; `fitted_a` keeps the
+                                            // fit's own. Costs and RMS stay the fit's
   bool analytic_jacobian = true;            // false: Ceres automatic differentiation of the same
                                             // residuals (same answer, several times slower)
 
@@ -101,6 +112,7 @@ struct SuperquadricFit {
   SuperquadricFitStatus status = SuperquadricFitStatus::kTooFewPoints;
   Superquadric superquadric;
   Superquadric initial;             // the start of the kept run (moments, or the caller's guess clamped)
+  Eigen::Vector3d fitted_a = Eigen::Vector3d::Zero();  // m, the fit's semi-axes before enclose_points
   SuperquadricError error = SuperquadricError::kSolinaBajcsy;  // the error function used
   size_t points = 0;                // points used (finite, after subsampling)
   int starts = 0;                   // starts tried (moment axis permutations, or the guess)
