@@ -76,7 +76,7 @@ tracking:
   projection: {close_radius: 1, occlusion_tolerance: 0.01, see_through_tolerance: 0.015, splat_size: 0.002}
   relocalize: true
   relocalize_max_free_space: 0.03
-  relocalize_tie_free_space: 0.01
+  relocalize_tie: 0.05
   split_distance: 0.005
   split_min_explained: 0.7
   split_min_gain: 0.2

@@ -163,7 +163,7 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.value("other_motions", s.other_motions);
   v.value("relocalize", s.relocalize);
   v.value("relocalize_max_free_space", s.relocalize_max_free_space);
-  v.value("relocalize_tie_free_space", s.relocalize_tie_free_space);
+  v.value("relocalize_tie", s.relocalize_tie);
 }
 
 template <class V>

@@ -1,4 +1,5 @@
 #include <tactex/perception/scene_tracker.hpp>
+#include <tactex/perception/free_space.hpp>
 #include <tactex/perception/support_columns.hpp>
 #include <tactex/models/footprint.hpp>
 #include <tactex/solvers/correspondence.hpp>
@@ -29,8 +30,8 @@ std::string SceneTrackerSettings::validate() const {
   if (min_component_pixels < 1) return "min_component_pixels must be >= 1";
   if (!(max_free_space > 0.0) || !(free_space_margin >= 0.0) || !(free_space_lateral >= 0.0) || free_space_min_points < 1)
     return "max_free_space must be positive, free_space_margin >= 0 and free_space_min_points >= 1";
-  if (!(relocalize_max_free_space >= 0.0) || !(relocalize_tie_free_space >= 0.0))
-    return "relocalize_max_free_space and relocalize_tie_free_space must be >= 0";
+  if (!(relocalize_max_free_space >= 0.0) || !(relocalize_tie >= 0.0))
+    return "relocalize_max_free_space and relocalize_tie must be >= 0";
   if (!(model_support_margin >= 0.0)) return "model_support_margin must be >= 0";
   if (!(split_distance > 0.0)) return "split_distance must be positive";
   if (!(split_min_explained >= 0.0 && split_min_explained <= 1.0 && split_min_gain >= 0.0))
@@ -182,49 +183,6 @@ std::vector<T> pick(const std::vector<T>& values, const std::vector<std::uint32_
   out.reserve(pixels.size());
   for (const std::uint32_t i : pixels) out.push_back(values[i]);
   return out;
-}
-
-/// Per point of `points_camera`: 1 where the view sees through it (every pixel within `lateral` (m,
-/// at the point's depth; at least the 3 x 3 neighbours) of the one the point projects to holds a
-/// measured depth farther than the point by more than the margin, so the point cannot be there: it
-/// would hide that surface), 0 where it does not, -1 outside the image or on unmeasured pixels. The
-/// lateral tolerance keeps a model a few millimetres off (drift) from counting along its silhouette.
-std::vector<std::int8_t> seenThrough(const std::vector<Eigen::Vector3f>& points_camera, const Observation& view, const Intrinsics& K,
-                                     const ChangeSetSettings& change_sets, double min_margin, double lateral) {
-  const int W = view.width(), H = view.height();
-  std::vector<std::int8_t> out(points_camera.size(), -1);
-  for (size_t k = 0; k < points_camera.size(); ++k) {
-    const Eigen::Vector3f& p = points_camera[k];
-    if (!(p.z() > 0.0f) || !p.allFinite()) continue;
-    const int u = static_cast<int>(std::lround(K.fx * p.x() / p.z() + K.cx));
-    const int v = static_cast<int>(std::lround(K.fy * p.y() / p.z() + K.cy));
-    const int r = std::max(1, static_cast<int>(std::lround(K.fx * lateral / p.z())));
-    if (u < 0 || v < 0 || u >= W || v >= H) continue;
-    const float margin = static_cast<float>(std::max(min_margin, change_sets.tau(p.z())));
-    bool measured = false, behind = true;
-    for (int dv = -r; dv <= r && behind; ++dv)
-      for (int du = -r; du <= r && behind; ++du) {
-        const int uu = u + du, vv = v + dv;
-        if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
-        const size_t i = static_cast<size_t>(vv) * W + uu;
-        if (!view.reliable(i)) continue;
-        measured = true;
-        behind = view.frame.depth.data[i] > p.z() + margin;
-      }
-    if (measured) out[k] = behind ? 1 : 0;
-  }
-  return out;
-}
-
-/// Fraction of the counted points of `points_camera` that the view sees through (seenThrough).
-double freeSpaceFraction(const std::vector<Eigen::Vector3f>& points_camera, const Observation& view, const Intrinsics& K,
-                         const ChangeSetSettings& change_sets, double min_margin, double lateral) {
-  size_t counted = 0, through = 0;
-  for (const std::int8_t f : seenThrough(points_camera, view, K, change_sets, min_margin, lateral)) {
-    counted += f >= 0;
-    through += f == 1;
-  }
-  return counted ? static_cast<double>(through) / static_cast<double>(counted) : 0.0;
 }
 
 /// Eq. (3.2) for `model`: the transition n -> n + 1 with its change-set pixels, points, normals
@@ -853,9 +811,9 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
 /// the estimate turned by a quarter and a half about the support's normal (a box's symmetric flips
 /// match its change sets), and, when `plus` (pixels of Q where something appeared) is not empty,
 /// every 30 degrees about the normal moved onto their centroid. Of the hypotheses that pass the
-/// free-space test (relocalize_max_free_space) and the tilt test, those within
-/// relocalize_tie_free_space of the least contradicted one are alike to the view; the smallest turn
-/// among them is kept.
+/// free-space test (relocalize_max_free_space) and the tilt test, those whose fitness less free space
+/// is within relocalize_tie of the best are alike to the view; the smallest turn among them is kept
+/// (pickRelocalization).
 SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, int n, const Observation& Q,
                                                       const std::vector<std::uint8_t>& use_Q,
                                                       const std::vector<std::uint32_t>& plus,
@@ -894,8 +852,8 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
     appeared /= static_cast<double>(count);
     for (int k = 0; k < 12; ++k) hypotheses.push_back(turned(Isometry3::Identity(), k * M_PI / 6.0, appeared));
   }
-  // Every hypothesis the view accepts, then the least contradicted; of those it cannot tell from that
-  // one, the smallest turn (a symmetric body matches at any angle: the motion that explains the view
+  // Every hypothesis the view accepts, then the best explained less contradicted; of those it cannot
+  // tell from that one, the smallest turn (a symmetric body matches at any angle: the motion that explains the view
   // with the least rotation is the likeliest push).
   std::vector<Relocalization> accepted;
   const auto test = [&](const Isometry3& h) {  // accepted gets the registration when the view accepts it
@@ -921,18 +879,19 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
   }
   std::vector<RelocalizationHypothesis> alike;
   for (const Relocalization& a : accepted)
-    alike.push_back({a.free_space, Eigen::AngleAxisd(a.registration.T_target_source.linear()).angle()});
-  if (const int k = pickRelocalization(alike, settings_.relocalize_tie_free_space); k >= 0) out = accepted[static_cast<size_t>(k)];
+    alike.push_back({a.free_space, Eigen::AngleAxisd(a.registration.T_target_source.linear()).angle(), a.registration.fitness});
+  if (const int k = pickRelocalization(alike, settings_.relocalize_tie); k >= 0) out = accepted[static_cast<size_t>(k)];
   return out;
 }
 
-int pickRelocalization(const std::vector<RelocalizationHypothesis>& accepted, double tie_free_space) {
+int pickRelocalization(const std::vector<RelocalizationHypothesis>& accepted, double tie) {
   if (accepted.empty()) return -1;
-  double least = accepted.front().free_space;
-  for (const RelocalizationHypothesis& h : accepted) least = std::min(least, h.free_space);
+  const auto score = [](const RelocalizationHypothesis& h) { return h.fitness - h.free_space; };
+  double best_score = score(accepted.front());
+  for (const RelocalizationHypothesis& h : accepted) best_score = std::max(best_score, score(h));
   int best = -1;
   for (size_t k = 0; k < accepted.size(); ++k)
-    if (accepted[k].free_space <= least + tie_free_space && (best < 0 || accepted[k].turn < accepted[static_cast<size_t>(best)].turn))
+    if (score(accepted[k]) >= best_score - tie && (best < 0 || accepted[k].turn < accepted[static_cast<size_t>(best)].turn))
       best = static_cast<int>(k);
   return best;
 }

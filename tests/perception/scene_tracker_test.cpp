@@ -403,6 +403,19 @@ Scene cylinderScene(double radius, double height) {
   return scene;
 }
 
+TEST(SceneTracker, RelocalizationWeighsWhatTheViewExplainsAgainstWhatItContradicts) {
+  // A box's half-turned twin can hide the model's measured side behind the faces the view shows:
+  // seen through nowhere, but it explains less of the model. Measured on the tabletop (seed 1, the
+  // cereal box's push 51 -> 52): the true turn, 21.7 deg, fitness 0.70 with 3.0 % seen through;
+  // the twins, 145-157 deg, fitness 0.44-0.57 and 0 %. Scores (fitness less free space) 0.67 / 0.57.
+  const std::vector<RelocalizationHypothesis> box = {{0.0, 156.4 * kDeg, 0.573}, {0.030, 21.7 * kDeg, 0.698}, {0.0, 145.4 * kDeg, 0.443}};
+  EXPECT_EQ(pickRelocalization(box, 0.05), 1);
+  EXPECT_EQ(pickRelocalization(box, 0.2), 1);  // all alike: the smallest turn, which is also the true one
+  // A smaller turn that explains much less is not alike.
+  EXPECT_EQ(pickRelocalization({{0.0, 2.0 * kDeg, 0.40}, {0.0, 30.0 * kDeg, 0.80}}, 0.05), 1);
+  EXPECT_EQ(pickRelocalization({{0.0, 2.0 * kDeg, 0.78}, {0.0, 30.0 * kDeg, 0.80}}, 0.05), 0);
+}
+
 TEST(SceneTracker, ARelocalizedCylinderMovesWithoutTurning) {
   // A cylinder's turn about its axis is invisible: every relocalization hypothesis explains the view
   // alike. Tracking is made to fail (an inverse check no motion passes), so each push after the first

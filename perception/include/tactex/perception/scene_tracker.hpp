@@ -79,9 +79,10 @@ struct SceneTrackerSettings {  // one config fans out to the steps
                            // registering the whole model to the new view (see SceneTracker::step) ...
   double relocalize_max_free_space = 0.03;  // ... accepted when the view sees through at most this
                                             // fraction of the model; ...
-  double relocalize_tie_free_space = 0.01;  // ... of the hypotheses within this fraction of the least
-                                            // contradicted one (the view cannot tell them apart: a
-                                            // near-symmetric mug), the smallest turn is kept
+  double relocalize_tie = 0.05;  // ... of the hypotheses whose score (fitness less free space: the share
+                                 // of the model the view explains less the share it contradicts) is
+                                 // within this of the best (the view cannot tell them apart: a
+                                 // near-symmetric mug), the smallest turn is kept
   std::string validate() const;
 };
 
@@ -95,10 +96,13 @@ const char* toString(StepOutcome outcome);
 struct RelocalizationHypothesis {
   double free_space = 0.0;  // fraction of the model the view sees through
   double turn = 0.0;        // rad, the rotation angle of its motion
+  double fitness = 1.0;     // fraction of the model's registered points with a correspondence in the view
 };
-/// The hypothesis relocalization keeps: of those within `tie_free_space` of the least contradicted
-/// one (alike to the view), the smallest turn; -1 when there is none.
-int pickRelocalization(const std::vector<RelocalizationHypothesis>& accepted, double tie_free_space);
+/// The hypothesis relocalization keeps: of those whose fitness less free space is within `tie` of the
+/// best (alike to the view), the smallest turn; -1 when there is none. The fitness counts: a box's
+/// half-turned twin that hides the model's measured side behind the faces the view shows is seen
+/// through nowhere, but explains less of the model than the true pose.
+int pickRelocalization(const std::vector<RelocalizationHypothesis>& accepted, double tie);
 
 struct StepReport {
   int from_state = 0;                 // transition from_state -> from_state + 1
