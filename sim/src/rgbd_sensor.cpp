@@ -187,21 +187,45 @@ void RgbdSensor::finishColor(std::uint64_t frame_index, Image<Rgb8>& color) {
     for (int k = -radius; k <= radius; ++k)
       total += weights[static_cast<size_t>(k + radius)] = static_cast<float>(std::exp(-0.5 * k * k / (sigma * sigma)));
     for (float& w : weights) w /= total;
-    blurred_.assign(shaded_.size(), Eigen::Vector3f::Zero());
-    for (int v = 0; v < H; ++v)  // along rows: shaded_ -> blurred_
-      for (int u = 0; u < W; ++u) {
-        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-        for (int k = -radius; k <= radius; ++k)
-          sum += weights[static_cast<size_t>(k + radius)] * shaded_[static_cast<size_t>(v) * W + std::clamp(u + k, 0, W - 1)];
-        blurred_[static_cast<size_t>(v) * W + u] = sum;
+    // On the interleaved floats of a row (3 per pixel), the interior in one pass per tap (the
+    // compiler vectorises it), the clamped ends apart; each output sums its taps in the same order.
+    blurred_.resize(shaded_.size());
+    float* const in = shaded_.data()->data();
+    float* const mid = blurred_.data()->data();
+    const int row = 3 * W;
+    const auto clampedSum = [&](const float* line, int stride, int n, int i, int c) {
+      float sum = 0.0f;
+      for (int k = -radius; k <= radius; ++k)
+        sum += weights[static_cast<size_t>(k + radius)] * line[static_cast<size_t>(std::clamp(i + k, 0, n - 1)) * stride + c];
+      return sum;
+    };
+    for (int v = 0; v < H; ++v) {  // along rows: shaded_ -> blurred_
+      const float* src = in + static_cast<size_t>(v) * row;
+      float* dst = mid + static_cast<size_t>(v) * row;
+      for (int j = 3 * radius; j < row - 3 * radius; ++j) dst[j] = 0.0f;
+      for (int k = -radius; k <= radius; ++k) {
+        const float w = weights[static_cast<size_t>(k + radius)];
+        for (int j = 3 * radius; j < row - 3 * radius; ++j) dst[j] += w * src[j + 3 * k];
       }
-    for (int v = 0; v < H; ++v)  // along columns: blurred_ -> shaded_
       for (int u = 0; u < W; ++u) {
-        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-        for (int k = -radius; k <= radius; ++k)
-          sum += weights[static_cast<size_t>(k + radius)] * blurred_[static_cast<size_t>(std::clamp(v + k, 0, H - 1)) * W + u];
-        shaded_[static_cast<size_t>(v) * W + u] = sum;
+        if (u >= radius && u < W - radius) continue;
+        for (int c = 0; c < 3; ++c) dst[3 * u + c] = clampedSum(src, 3, W, u, c);
       }
+    }
+    for (int v = 0; v < H; ++v) {  // along columns: blurred_ -> shaded_
+      float* dst = in + static_cast<size_t>(v) * row;
+      if (v >= radius && v < H - radius) {
+        for (int j = 0; j < row; ++j) dst[j] = 0.0f;
+        for (int k = -radius; k <= radius; ++k) {
+          const float w = weights[static_cast<size_t>(k + radius)];
+          const float* src = mid + static_cast<size_t>(v + k) * row;
+          for (int j = 0; j < row; ++j) dst[j] += w * src[j];
+        }
+      } else {
+        for (int u = 0; u < W; ++u)
+          for (int c = 0; c < 3; ++c) dst[3 * u + c] = clampedSum(mid + 3 * u, row, H, v, c);
+      }
+    }
   }
   const std::uint64_t key = frameKey(settings_.seed, Stream::kColorNoise, frame_index);
   const float* quantiles = normalQuantileTable();
