@@ -189,6 +189,7 @@ void RgbdSensor::finishColor(std::uint64_t frame_index, Image<Rgb8>& color) {
     for (float& w : weights) w /= total;
     // On the interleaved floats of a row (3 per pixel), the interior in one pass per tap (the
     // compiler vectorises it), the clamped ends apart; each output sums its taps in the same order.
+    static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "the colour buffers are read as interleaved floats");
     blurred_.resize(shaded_.size());
     float* const in = shaded_.data()->data();
     float* const mid = blurred_.data()->data();
