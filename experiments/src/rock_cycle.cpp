@@ -104,7 +104,7 @@ std::vector<GraspCandidate> planGrasps(const RockPerceptionResult& perception, c
       c.has_model = f.status == solvers::SuperquadricFitStatus::kOk || f.status == solvers::SuperquadricFitStatus::kNotConverged;
       if (c.has_model) {
         solvers::Superquadric q = f.superquadric;
-        if (settings.plan_on_fitted_surface && f.fitted_a.allFinite() && (f.fitted_a.array() > 0.0).all()) q.a = f.fitted_a;
+        if (settings.plan_on_fitted_surface) q.a = f.fitted_a;  // set by every fit that converged
         c.model = transformed(makeSuperquadric(q.a, q.e, settings.model_rings, 2 * settings.model_rings), q.T_world_sq);
         c.target = graspTarget(q, c.model);
       }

@@ -1,5 +1,7 @@
 #include <tactex/perception/color_border.hpp>
 
+#include "square_kernel.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -13,9 +15,7 @@ namespace tactex::perception {
 
 namespace {
 
-cv::Mat squareKernel(int radius) {
-  return cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1));
-}
+using detail::squareKernel;
 
 /// Sums over the samples of one side (r, g, b, count), as a summed-area table of the region of interest.
 class SideSums {

@@ -2,6 +2,8 @@
 
 #include <tactex/perception/projection.hpp>
 
+#include "square_kernel.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -12,12 +14,10 @@ namespace tactex::perception {
 
 namespace {
 
+using detail::squareKernel;
+
 // GrabCut fits 5-component colour GMMs to either side (k-means needs at least that many samples).
 constexpr int kMinSamples = 5;
-
-cv::Mat squareKernel(int radius) {
-  return cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1));
-}
 
 // Restores OpenCV's thread-local RNG (k-means seeding inside grabCut draws from it) on scope exit.
 class FixedRng {
