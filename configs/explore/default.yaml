@@ -77,6 +77,7 @@ tracking:
   relocalize: true
   relocalize_max_free_space: 0.03
   relocalize_tie: 0.05
+  relocalize_turn_cost: 0.1
   split_distance: 0.005
   split_min_explained: 0.7
   split_min_gain: 0.2
@@ -103,6 +104,7 @@ planner:
   sigma_theta_deg: 10.0
   theta_star_deg: 30.0
   theta_step_deg: 10.0
+  turn_response: {enabled: true, max_gain: 2.5, min_arc_deg: 3.0, min_gain: 0.5, min_samples: 1}
   w_d: 0.005
   w_theta: 0.05
   xi1: 0.5

@@ -394,6 +394,7 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
       if (!st.plan_status.empty()) tj["plan"] = {{"status", st.plan_status}, {"seconds", st.plan_seconds}};
       if (st.has_action) {
         json aj = {{"type", toString(a.type)}, {"height", a.height}, {"contact", {a.contact.x(), a.contact.y()}}};
+        if (a.landed) aj["landed"] = true;  // the fingers came down on something
         if (a.type == PushAction::Type::kTranslate) {
           aj["direction"] = {a.direction.x(), a.direction.y()};
           aj["distance"] = a.distance;
@@ -401,6 +402,8 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
           aj["center"] = {a.center.x(), a.center.y()};
           aj["angle_deg"] = a.angle * kDeg;
           aj["waypoints"] = a.waypoints.size();
+          if (st.kind == "rotate")
+            aj["turn"] = {{"arc_deg", st.arc * kDeg}, {"gain", st.turn_gain}, {"fingers", st.fingers}};
         }
         tj["action"] = aj;
       }

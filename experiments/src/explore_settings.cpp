@@ -64,6 +64,7 @@ std::string ExploreSettings::validate() const {
   if (std::string p = in("planner", planning.planner.validate()); !p.empty()) return p;
   if (std::string p = in("planner.push", planning.push.validate()); !p.empty()) return p;
   if (std::string p = in("planner.footprint", planning.footprint.validate()); !p.empty()) return p;
+  if (std::string p = in("planner.turn_response", planning.turn_response.validate()); !p.empty()) return p;
   if (!(planning.min_height > 0.0 && planning.max_height >= planning.min_height && planning.height_fraction > 0.0 &&
         planning.tip_fraction > 0.0 && planning.max_rotation_shift > 0.0 &&
         planning.rotation_shift_slack >= 1.0))

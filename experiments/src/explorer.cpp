@@ -587,11 +587,27 @@ class Explorer {
       // beyond max_rotation_shift the turn is made smaller (the next plan turns it on), so that the
       // quasi-static arc stays accurate, and it must leave the object in the robot's reach.
       const planning::SceneCollision here_collision(here);
-      const planning::BoundedTurn bounded =
-          planning::boundedRotationalPush(here.object, plan.goal.theta, geometry_, settings_.planning.max_rotation_shift,
-                                          settings_.planning.rotation_shift_slack, here_collision);
+      const auto boundedTurn = [&](double angle) {
+        return planning::boundedRotationalPush(here.object, angle, geometry_, settings_.planning.max_rotation_shift,
+                                               settings_.planning.rotation_shift_slack, here_collision);
+      };
+      planning::BoundedTurn bounded = boundedTurn(plan.goal.theta);
+      // The arc for the turn wanted, by how far this object turned for its earlier arcs under the
+      // same number of fingers (planning/turn_response.hpp); the bound on the shift applies to the arc.
+      double gain = 1.0;
+      if (bounded.push.ok) {
+        gain = turn_responses_[{object.id, bounded.push.both_fingers}].gain(settings_.planning.turn_response);
+        if (gain != 1.0) {
+          planning::BoundedTurn scaled = boundedTurn(plan.goal.theta / gain);
+          if (scaled.push.ok && scaled.push.both_fingers == bounded.push.both_fingers) bounded = std::move(scaled);
+          else gain = 1.0;
+        }
+      }
       const planning::RotationalPush& push = bounded.push;
       const double angle = bounded.angle;
+      rotate.arc = angle;
+      rotate.turn_gain = gain;
+      rotate.fingers = push.both_fingers ? 2 : 1;
       if (!push.ok) {
         rotate.status = "not pushed: " + push.why;
       } else if (planning::gripperClearance(push.action, geometry_, here_collision) < 0.0) {
@@ -601,13 +617,18 @@ class Explorer {
         rotate.has_action = true;
         const Vec2 moved = bounded.shift;
         const Vec2 d = (result_.T_world_plane.linear() * Vec3(moved.x(), moved.y(), 0.0)).head<2>();
-        rotate.planned = {d.x(), d.y(), angle};
+        rotate.planned = {d.x(), d.y(), gain * angle};
       }
     }
     rotate.plan_seconds = since(t2);
     result_.seconds.planning += rotate.plan_seconds;
-    if (rotate.status.empty() && pushAndSense(rotate, std::nullopt))
-      progress = account(object, rotate) || progress;
+    if (rotate.status.empty() && pushAndSense(rotate, std::nullopt)) {
+      const bool turned = account(object, rotate);
+      progress = turned || progress;
+      if (turned && rotate.status == "ok" && !rotate.action.landed)
+        turn_responses_[{object.id, rotate.fingers == 2}].add(rotate.arc, rotate.perceived.dtheta,
+                                                             settings_.planning.turn_response);
+    }
     record(std::move(rotate));
     return progress ? Progress::kMoved : Progress::kNotMoved;
   }
@@ -626,6 +647,7 @@ class Explorer {
   std::vector<std::string> split_models_;  // models split off by a push (the second object)
   std::map<std::string, std::vector<Eigen::Vector3f>> felt_;  // per model: where fingers landed on it (model frame)
   std::map<std::string, int> landings_;
+  std::map<std::pair<std::string, bool>, planning::TurnResponse> turn_responses_;  // per model and both fingers
   bool failed_ = false;      // the last push failed in the arm (or simulation)
   ExploreResult result_;
 };

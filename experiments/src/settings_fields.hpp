@@ -164,6 +164,7 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.value("relocalize", s.relocalize);
   v.value("relocalize_max_free_space", s.relocalize_max_free_space);
   v.value("relocalize_tie", s.relocalize_tie);
+  v.value("relocalize_turn_cost", s.relocalize_turn_cost);
 }
 
 template <class V>
@@ -202,6 +203,14 @@ void visitFields(V& v, PlanningSection& s) {
     v.value("tip_fraction", s.tip_fraction);
     v.value("max_rotation_shift", s.max_rotation_shift);
     v.value("rotation_shift_slack", s.rotation_shift_slack);
+  });
+  v.section("turn_response", [&] {
+    planning::TurnResponseSettings& t = s.turn_response;
+    v.value("enabled", t.enabled);
+    v.value("min_arc_deg", t.min_arc_deg);
+    v.value("min_gain", t.min_gain);
+    v.value("max_gain", t.max_gain);
+    v.value("min_samples", t.min_samples);
   });
   v.section("footprint", [&] {
     planning::FootprintSettings& f = s.footprint;

@@ -30,8 +30,8 @@ std::string SceneTrackerSettings::validate() const {
   if (min_component_pixels < 1) return "min_component_pixels must be >= 1";
   if (!(max_free_space > 0.0) || !(free_space_margin >= 0.0) || !(free_space_lateral >= 0.0) || free_space_min_points < 1)
     return "max_free_space must be positive, free_space_margin >= 0 and free_space_min_points >= 1";
-  if (!(relocalize_max_free_space >= 0.0) || !(relocalize_tie >= 0.0))
-    return "relocalize_max_free_space and relocalize_tie must be >= 0";
+  if (!(relocalize_max_free_space >= 0.0) || !(relocalize_tie >= 0.0) || !(relocalize_turn_cost >= 0.0))
+    return "relocalize_max_free_space, relocalize_tie and relocalize_turn_cost must be >= 0";
   if (!(model_support_margin >= 0.0)) return "model_support_margin must be >= 0";
   if (!(split_distance > 0.0)) return "split_distance must be positive";
   if (!(split_min_explained >= 0.0 && split_min_explained <= 1.0 && split_min_gain >= 0.0))
@@ -812,8 +812,8 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
 /// match its change sets), and, when `plus` (pixels of Q where something appeared) is not empty,
 /// every 30 degrees about the normal moved onto their centroid. Of the hypotheses that pass the
 /// free-space test (relocalize_max_free_space) and the tilt test, those whose fitness less free space
-/// is within relocalize_tie of the best are alike to the view; the smallest turn among them is kept
-/// (pickRelocalization).
+/// (less relocalize_turn_cost per half turn) is within relocalize_tie of the best are alike to the
+/// view; the smallest turn among them is kept (pickRelocalization).
 SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, int n, const Observation& Q,
                                                       const std::vector<std::uint8_t>& use_Q,
                                                       const std::vector<std::uint32_t>& plus,
@@ -880,13 +880,16 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
   std::vector<RelocalizationHypothesis> alike;
   for (const Relocalization& a : accepted)
     alike.push_back({a.free_space, Eigen::AngleAxisd(a.registration.T_target_source.linear()).angle(), a.registration.fitness});
-  if (const int k = pickRelocalization(alike, settings_.relocalize_tie); k >= 0) out = accepted[static_cast<size_t>(k)];
+  if (const int k = pickRelocalization(alike, settings_.relocalize_tie, settings_.relocalize_turn_cost); k >= 0)
+    out = accepted[static_cast<size_t>(k)];
   return out;
 }
 
-int pickRelocalization(const std::vector<RelocalizationHypothesis>& accepted, double tie) {
+int pickRelocalization(const std::vector<RelocalizationHypothesis>& accepted, double tie, double turn_cost) {
   if (accepted.empty()) return -1;
-  const auto score = [](const RelocalizationHypothesis& h) { return h.fitness - h.free_space; };
+  const auto score = [&](const RelocalizationHypothesis& h) {
+    return h.fitness - h.free_space - turn_cost * std::abs(h.turn) / M_PI;
+  };
   double best_score = score(accepted.front());
   for (const RelocalizationHypothesis& h : accepted) best_score = std::max(best_score, score(h));
   int best = -1;

@@ -9,8 +9,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <vector>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -26,9 +30,11 @@ robot: {base: [0.0, -0.55], reach_min: 0.25, reach_max: 0.85}
 objects:
 )";
 
-/// Runs explore on `objects` (the scene's YAML list) in a scratch folder; returns the summary.
-json explore(const std::string& name, const std::string& objects, const std::string& extra = "") {
+/// Runs explore on `objects` (the scene's YAML list) in a scratch folder; returns the summary (the
+/// run's folder in `run_dir` when given).
+json explore(const std::string& name, const std::string& objects, const std::string& extra = "", fs::path* run_dir = nullptr) {
   const fs::path dir = test::scratchFolder("explore_" + name);
+  if (run_dir) *run_dir = dir / "run";
   const fs::path scene = dir / "scene.yaml";
   test::writeText(scene.string(), std::string(kHeader) + objects);
   const CommandResult run = tactex("explore --scene " + scene.string() + " --out " + (dir / "run").string() + " " + extra);
@@ -137,6 +143,53 @@ TEST(Explore, TwoTouchingBoxesBecomeTwoObjects) {
     EXPECT_LE(its_false_positives, 0.1) << box;
   }
   EXPECT_TRUE(s["unmatched_true_objects"].empty()) << s["unmatched_true_objects"].dump();
+}
+
+// A box whose faces are shorter than the fingers' span is turned by one finger, a point contact
+// whose turn the quasi-static model predicts poorly. Each rotational push's arc is the planned turn
+// over the gain learned from the object's earlier turns of that kind (planning/turn_response.hpp):
+// the trace says which, and the gain must be what the earlier records give.
+TEST(Explore, OneFingerTurnsAreScaledByTheTurnsTheObjectMadeBefore) {
+  fs::path run;
+  const json s = explore("one_finger", R"(
+  - {id: small, shape: {type: box, size: [0.07, 0.05, 0.05]}, pose: {x: 0.02, y: 0.05, yaw_deg: 10}, mass: 0.2, color: [200, 160, 40]}
+)", "--no-pictures --seed 1", &run);
+  ASSERT_EQ(s.value("status", ""), "ok") << s.dump();
+  const fs::path trace_path = run / "trace.jsonl";
+  std::ifstream trace(trace_path);
+  ASSERT_TRUE(trace) << trace_path;
+  const double min_arc_deg = 3.0, min_gain = 0.5, max_gain = 2.5;  // planning::TurnResponseSettings' defaults
+  std::map<int, std::vector<double>> kept;  // by finger count: perceived turn / arc
+  int turns = 0, scaled = 0;
+  for (std::string line; std::getline(trace, line);) {
+    const json r = json::parse(line);
+    if (r["kind"] != "rotate" || !r.contains("action")) continue;
+    const json& turn = r["action"]["turn"];
+    const int fingers = turn["fingers"].get<int>();
+    const double arc = turn["arc_deg"].get<double>(), gain = turn["gain"].get<double>();
+    std::vector<double> earlier = kept[fingers];
+    double expected = 1.0;
+    if (!earlier.empty()) {
+      std::sort(earlier.begin(), earlier.end());
+      const size_t m = earlier.size() / 2;
+      expected = earlier.size() % 2 ? earlier[m] : 0.5 * (earlier[m - 1] + earlier[m]);
+    }
+    EXPECT_NEAR(gain, expected, 1e-9) << line;
+    EXPECT_NEAR(r["planned"]["dtheta_deg"].get<double>(), gain * arc, 1e-6) << line;  // the turn planned
+    ++turns, scaled += gain != 1.0;
+    const bool moved_it = r.value("moved_model", "") == r["object"].get<std::string>() && r.contains("perceived");
+    if (r["status"] == "ok" && moved_it && !r["action"].value("landed", false) && std::abs(arc) >= min_arc_deg) {
+      const double ratio = r["perceived"]["dtheta_deg"].get<double>() / arc;
+      if (ratio >= min_gain && ratio <= max_gain) kept[fingers].push_back(ratio);
+    }
+  }
+  EXPECT_GE(turns, 3);
+  EXPECT_GE(scaled, 1) << "no turn was planned with a learned gain";
+  EXPECT_GE(kept[1].size(), 2u) << "one-finger turns expected on a 7 x 5 cm box";
+  // Scaled turns go nearer where they were planned: measured 1.6 deg (rotational push error
+  // median), 2.6 deg with planner.turn_response.enabled false (this box turns 0.83-0.86 of its arcs).
+  ASSERT_TRUE(s["push_error"]["rotate_median_deg"].is_number()) << s["push_error"].dump();
+  EXPECT_LE(s["push_error"]["rotate_median_deg"].get<double>(), 2.2);
 }
 
 TEST(Explore, BadConfigurationsFailWithOneLineAndWriteNothing) {

@@ -416,6 +416,21 @@ TEST(SceneTracker, RelocalizationWeighsWhatTheViewExplainsAgainstWhatItContradic
   EXPECT_EQ(pickRelocalization({{0.0, 2.0 * kDeg, 0.78}, {0.0, 30.0 * kDeg, 0.80}}, 0.05), 0);
 }
 
+TEST(SceneTracker, RelocalizationPaysForTurningSoABoxsTwinMustExplainMuchMore) {
+  // Measured on the tabletop (seed 2 with the turn response, the cereal box's 9 cm push 60 -> 61,
+  // true turn 1.6 deg): the twins at 172.5 and 179.7 deg explained 0.47 and 0.51 of the model, the
+  // registration near the true pose 0.43 with 0.9 % seen through. Without a turn cost the twin at
+  // 172.5 deg was kept (it ties with 179.7 and turns less).
+  const std::vector<RelocalizationHypothesis> box = {
+      {0.0, 172.5 * kDeg, 0.469}, {0.0012, 179.7 * kDeg, 0.509}, {0.0, 153.1 * kDeg, 0.402}, {0.0088, 1.7 * kDeg, 0.430}};
+  EXPECT_EQ(pickRelocalization(box, 0.05), 0);
+  EXPECT_EQ(pickRelocalization(box, 0.05, 0.1), 3);
+  // The cost is a prior, not a veto: a twin that explains far more is still kept ...
+  EXPECT_EQ(pickRelocalization({{0.0, 178.0 * kDeg, 0.80}, {0.0, 2.0 * kDeg, 0.50}}, 0.05, 0.1), 0);
+  // ... and the turns a push makes cost little: 40 deg against 5 deg that explains 0.1 less.
+  EXPECT_EQ(pickRelocalization({{0.0, 40.0 * kDeg, 0.80}, {0.0, 5.0 * kDeg, 0.70}}, 0.05, 0.1), 0);
+}
+
 TEST(SceneTracker, ARelocalizedCylinderMovesWithoutTurning) {
   // A cylinder's turn about its axis is invisible: every relocalization hypothesis explains the view
   // alike. Tracking is made to fail (an inverse check no motion passes), so each push after the first

@@ -16,6 +16,7 @@
 #include <tactex/planning/potential.hpp>
 #include <tactex/planning/push_geometry.hpp>
 #include <tactex/planning/scene_problem.hpp>
+#include <tactex/planning/turn_response.hpp>
 
 #include <cstdint>
 #include <string>
@@ -41,6 +42,8 @@ struct PlanningSection {
                                      // carry the footprint's centre farther turns by less
   double rotation_shift_slack = 1.5;  // the turned centre, its quasi-static shift taken this many times
                                       // over, must stay in reach (turns drag 1.3-1.4x farther)
+  planning::TurnResponseSettings turn_response;  // arcs scaled by how far the object turned for
+                                                 // earlier ones (per object and finger count)
 };
 
 struct ExploreLoopSettings {

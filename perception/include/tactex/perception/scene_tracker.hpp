@@ -82,7 +82,11 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   double relocalize_tie = 0.05;  // ... of the hypotheses whose score (fitness less free space: the share
                                  // of the model the view explains less the share it contradicts) is
                                  // within this of the best (the view cannot tell them apart: a
-                                 // near-symmetric mug), the smallest turn is kept
+                                 // near-symmetric mug), the smallest turn is kept; ...
+  double relocalize_turn_cost = 0.1;  // ... the score less this per half turn of the motion: a push turns
+                                      // an object by tens of degrees, and a box's half-turned twin that
+                                      // explained 0.09 more of a model than its true, 2 degree, motion
+                                      // (the tabletop's cereal box, one 9 cm push) is not kept
   std::string validate() const;
 };
 
@@ -98,11 +102,14 @@ struct RelocalizationHypothesis {
   double turn = 0.0;        // rad, the rotation angle of its motion
   double fitness = 1.0;     // fraction of the model's registered points with a correspondence in the view
 };
-/// The hypothesis relocalization keeps: of those whose fitness less free space is within `tie` of the
-/// best (alike to the view), the smallest turn; -1 when there is none. The fitness counts: a box's
-/// half-turned twin that hides the model's measured side behind the faces the view shows is seen
-/// through nowhere, but explains less of the model than the true pose.
-int pickRelocalization(const std::vector<RelocalizationHypothesis>& accepted, double tie);
+/// The hypothesis relocalization keeps: of those whose score is within `tie` of the best (alike to
+/// the view), the smallest turn; -1 when there is none. The score is the fitness less the free space,
+/// less `turn_cost` per half turn (|turn| / pi). The fitness counts: a box's half-turned twin that
+/// hides the model's measured side behind the faces the view shows is seen through nowhere, but
+/// explains less of the model than the true pose. The turn cost is a prior on the push: where the
+/// twin still explains a little more (a model whose registration at the true pose fell short), the
+/// half turn costs more than that.
+int pickRelocalization(const std::vector<RelocalizationHypothesis>& accepted, double tie, double turn_cost = 0.0);
 
 struct StepReport {
   int from_state = 0;                 // transition from_state -> from_state + 1
