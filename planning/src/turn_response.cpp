@@ -1,5 +1,7 @@
 #include <tactex/planning/turn_response.hpp>
 
+#include <tactex/models/statistics.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -24,12 +26,7 @@ bool TurnResponse::add(double arc, double turned, const TurnResponseSettings& se
 
 double TurnResponse::gain(const TurnResponseSettings& settings) const {
   if (!settings.enabled || ratios_.size() < static_cast<size_t>(std::max(1, settings.min_samples))) return 1.0;
-  std::vector<double> r = ratios_;
-  const size_t mid = r.size() / 2;
-  std::nth_element(r.begin(), r.begin() + static_cast<long>(mid), r.end());
-  double median = r[mid];
-  if (r.size() % 2 == 0) median = 0.5 * (median + *std::max_element(r.begin(), r.begin() + static_cast<long>(mid)));
-  return median;
+  return median(ratios_);
 }
 
 }  // namespace tactex::planning

@@ -4,12 +4,12 @@
 
 #include "run_tactex.hpp"
 
+#include <tactex/models/statistics.hpp>
 #include <tactex_test/fixtures.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -167,13 +167,7 @@ TEST(Explore, OneFingerTurnsAreScaledByTheTurnsTheObjectMadeBefore) {
     const json& turn = r["action"]["turn"];
     const int fingers = turn["fingers"].get<int>();
     const double arc = turn["arc_deg"].get<double>(), gain = turn["gain"].get<double>();
-    std::vector<double> earlier = kept[fingers];
-    double expected = 1.0;
-    if (!earlier.empty()) {
-      std::sort(earlier.begin(), earlier.end());
-      const size_t m = earlier.size() / 2;
-      expected = earlier.size() % 2 ? earlier[m] : 0.5 * (earlier[m - 1] + earlier[m]);
-    }
+    const double expected = kept[fingers].empty() ? 1.0 : median(kept[fingers]);
     EXPECT_NEAR(gain, expected, 1e-9) << line;
     EXPECT_NEAR(r["planned"]["dtheta_deg"].get<double>(), gain * arc, 1e-6) << line;  // the turn planned
     ++turns, scaled += gain != 1.0;
