@@ -97,9 +97,10 @@ planner:
   nlopt_global_evaluations: 600
   nlopt_local_evaluations: 150
   obstacles: {max_height: 0.5, own_distance: 0.015, support_margin: 0.008, support_tolerance: 0.01}
-  push: {end_margin: 0.015, height_fraction: 0.35, hull_simplify: 0.002, max_height: 0.05, max_rotation_shift: 0.05,
-    max_slide: 0.02, min_height: 0.015, min_rotation_deg: 2.0, min_translation: 0.005, quasi_static_rotation: true,
-    rotation_shift_slack: 1.5, support: rim, tip_fraction: 0.8, touch_tolerance: 0.003}
+  push: {descent_clearance: 0.004, end_margin: 0.015, height_fraction: 0.35, hull_simplify: 0.002, max_height: 0.05,
+    max_rotation_shift: 0.05, max_slide: 0.02, min_height: 0.015, min_rotation_deg: 2.0, min_translation: 0.005,
+    one_finger_when_narrow: true, quasi_static_rotation: true, rotation_shift_slack: 1.5, support: rim,
+    tip_fraction: 0.8, touch_overlap: 0.003, touch_tolerance: 0.003}
   sigma_d: 0.02
   sigma_theta_deg: 10.0
   theta_star_deg: 30.0

@@ -398,6 +398,7 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
         if (a.type == PushAction::Type::kTranslate) {
           aj["direction"] = {a.direction.x(), a.direction.y()};
           aj["distance"] = a.distance;
+          if (st.kind == "translate" && st.fingers > 0) aj["fingers"] = st.fingers;  // 1: a narrow footprint
         } else {
           aj["center"] = {a.center.x(), a.center.y()};
           aj["angle_deg"] = a.angle * kDeg;

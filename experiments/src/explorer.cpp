@@ -345,8 +345,13 @@ class Explorer {
   }
 
   /// The fingers came down on something (tactile exploration in the literal sense): where they
-  /// were to come down, the object stands. Both fingers' positions join the model's footprint (in
-  /// its own frame, so they move with it); the next plan's contacts lie beyond them.
+  /// were to come down, the object stands. The fingers that were over the object join the model's
+  /// footprint (in its own frame, so they move with it); the next plan's contacts lie beyond them.
+  /// A finger that lands overlaps the object somewhere on its disc, not necessarily under its
+  /// centre: what joins is the disc's point nearest the object's centre (the centre would widen
+  /// the footprint by up to a radius, and the next turn's finger, placed a radius off that face,
+  /// would pass the object by). With one finger on the object (fingers == 1) only that one, the
+  /// finger nearer the centre, joins; the other was held out beside it.
   void feelLanding(const std::string& id, const ExploreStep& step) {
     const perception::ObjectModel* m = model(id);
     if (!m || !m->knowsState(step.from_state)) return;
@@ -356,8 +361,17 @@ class Explorer {
     const Vec2 across(-std::sin(w.yaw), std::cos(w.yaw));
     const double offset = 0.5 * geometry_.finger_gap + geometry_.finger_radius;
     const Isometry3 T_obj_camera = m->T_camera_obj(step.from_state).inverse() * camera_.T_world_camera.inverse();
-    for (const double side : {-1.0, 1.0}) {
-      const Vec2 xy = Vec2(w.x, w.y) + side * offset * across;
+    const Vec2& centre = step.footprint_centre;  // world xy
+    std::vector<Vec2> fingers;
+    for (const double side : {-1.0, 1.0}) fingers.push_back(Vec2(w.x, w.y) + side * offset * across);
+    if (step.fingers == 1) {
+      const Vec2 nearer = (fingers[0] - centre).norm() <= (fingers[1] - centre).norm() ? fingers[0] : fingers[1];
+      fingers = {nearer};
+    }
+    for (const Vec2& f : fingers) {
+      const Vec2 inward = centre - f;
+      const double reach = inward.norm();
+      const Vec2 xy = reach > geometry_.finger_radius ? Vec2(f + geometry_.finger_radius * inward / reach) : centre;
       felt_[id].push_back((T_obj_camera * Vec3(xy.x(), xy.y(), step.action.height)).cast<float>());
     }
     ++landings_[id];
@@ -542,7 +556,12 @@ class Explorer {
       if (plan.status == planning::PlanStatus::kOk) {
         const Vec2 translation(plan.goal.x - plan.start.x, plan.goal.y - plan.start.y);
         geometry_.height = pushHeight(top, extentAlong(problem.object.hull, translation));
-        const planning::TranslationalPush push = planning::translationalPush(problem.object, translation, geometry_);
+        planning::TranslationalPush push = planning::translationalPush(problem.object, translation, geometry_);
+        if (push.ok && push.one_finger && planning::gripperClearance(push.action, geometry_, collision) < 0.0) {
+          // One finger pushes a narrow footprint: the other one may have room on the other side.
+          planning::TranslationalPush other = planning::translationalPush(problem.object, translation, geometry_, -1.0);
+          if (other.ok && other.one_finger) push = std::move(other);
+        }
         if (!push.ok) {
           translate.status = "not pushed: " + push.why;
         } else if (planning::gripperClearance(push.action, geometry_, collision) < 0.0) {
@@ -550,6 +569,7 @@ class Explorer {
         } else {
           translate.action = toWorld(push.action, result_.T_world_plane);
           translate.has_action = true;
+          translate.fingers = push.one_finger ? 1 : 2;
           const Vec2 d = (result_.T_world_plane.linear() * Vec3(translation.x(), translation.y(), 0.0)).head<2>();
           translate.planned = {d.x(), d.y(), 0.0};
         }

@@ -189,8 +189,11 @@ void visitFields(V& v, PlanningSection& s) {
   v.section("push", [&] {
     planning::PushGeometrySettings& g = s.push;
     v.value("max_slide", g.max_slide);
+    v.value("one_finger_when_narrow", g.one_finger_when_narrow);
     v.value("touch_tolerance", g.touch_tolerance);
+    v.value("touch_overlap", g.touch_overlap);
     v.value("end_margin", g.end_margin);
+    v.value("descent_clearance", g.descent_clearance);
     v.value("hull_simplify", g.hull_simplify);
     v.value("min_translation", g.min_translation);
     v.value("min_rotation_deg", g.min_rotation_deg);

@@ -12,8 +12,10 @@ namespace tactex::planning {
 
 std::string PushGeometrySettings::validate() const {
   if (!(finger_radius >= 0.0 && finger_gap > 0.0)) return "finger_radius must be >= 0 and finger_gap > 0";
-  if (!(max_slide >= 0.0 && touch_tolerance >= 0.0 && end_margin >= 0.0 && hull_simplify >= 0.0))
-    return "max_slide, touch_tolerance, end_margin and hull_simplify must be >= 0";
+  if (!(max_slide >= 0.0 && touch_tolerance >= 0.0 && end_margin >= 0.0 && hull_simplify >= 0.0 && descent_clearance >= 0.0 &&
+        touch_overlap >= 0.0))
+    return "max_slide, touch_tolerance, end_margin, hull_simplify, descent_clearance and touch_overlap must be >= 0";
+  if (!(touch_overlap < finger_radius || finger_radius == 0.0)) return "touch_overlap must be below finger_radius";
   if (!(min_translation >= 0.0 && min_rotation_deg >= 0.0)) return "min_translation and min_rotation_deg must be >= 0";
   if (!(height > 0.0)) return "height must be positive";
   if (support != Support::kRim && support != Support::kArea) return "unknown support";
@@ -52,10 +54,13 @@ std::vector<Vec2> outline(const std::vector<Vec2>& polygon) {
 
 /// Where a finger (a disc of radius r; r = 0: a point) whose centre moves along d on the line
 /// through q first touches the outline: the smallest centre parameter t at which some outline
-/// point lies on the disc, or nothing when the disc's sweep misses the outline.
-std::optional<double> firstTouch(const std::vector<Vec2>& samples, const Vec2& q, const Vec2& d, double r) {
+/// point lies on the disc, or nothing when the disc's sweep misses the outline. Only outline points
+/// at least `overlap` inside the disc's sides count: a sweep that grazes the outline by less is a
+/// miss.
+std::optional<double> firstTouch(const std::vector<Vec2>& samples, const Vec2& q, const Vec2& d, double r,
+                                 double overlap = 0.0) {
   const Vec2 across(-d.y(), d.x());
-  const double reach = std::max(r, 0.0006);  // a point finger still meets the 1 mm samples
+  const double reach = std::max(r - overlap, 0.0006);  // a point finger still meets the 1 mm samples
   std::optional<double> best;
   for (const Vec2& p : samples) {
     const double lateral = (p - q).dot(across);
@@ -107,7 +112,7 @@ void check(const Footprint& footprint, const PushGeometrySettings& settings) {
 }  // namespace
 
 TranslationalPush translationalPush(const Footprint& footprint, const Vec2& displacement,
-                                    const PushGeometrySettings& settings) {
+                                    const PushGeometrySettings& settings, double one_finger_side) {
   check(footprint, settings);
   TranslationalPush out;
   const double distance = displacement.norm();
@@ -135,8 +140,8 @@ TranslationalPush translationalPush(const Footprint& footprint, const Vec2& disp
   const std::vector<Vec2> samples = outline(hull);
   const auto fingers = [&](double u, std::optional<double>& left, std::optional<double>& right) {
     const Vec2 mid = c + u * across;
-    left = firstTouch(samples, mid + w * across, d, settings.finger_radius);
-    right = firstTouch(samples, mid - w * across, d, settings.finger_radius);
+    left = firstTouch(samples, mid + w * across, d, settings.finger_radius, settings.touch_overlap);
+    right = firstTouch(samples, mid - w * across, d, settings.finger_radius, settings.touch_overlap);
   };
   double chosen = 0.0;
   bool both = false;
@@ -155,6 +160,24 @@ TranslationalPush translationalPush(const Footprint& footprint, const Vec2& disp
     }
   std::optional<double> left, right;
   fingers(chosen, left, right);
+  // Neither finger meets the hull: the footprint is narrower across the push than the opening
+  // between the fingers, and the gripper would pass it by. Then one finger pushes the push point
+  // itself (step 3: the force acts towards the centre), the gripper offset so that finger's
+  // centre runs along the ray; `one_finger_side` says which finger (+1: the right one).
+  bool one_finger = false;
+  if (!both && !left && !right && settings.one_finger_when_narrow) {
+    const double side = one_finger_side >= 0.0 ? 1.0 : -1.0;
+    std::optional<double> l, r;
+    fingers(side * w, l, r);
+    const std::optional<double>& on_ray = side > 0.0 ? r : l;
+    const std::optional<double>& outside = side > 0.0 ? l : r;
+    if (on_ray && (!outside || *outside > *on_ray + settings.touch_tolerance)) {
+      chosen = side * w;
+      left = l;
+      right = r;
+      one_finger = true;
+    }
+  }
   const Vec2 mid = c + chosen * across;
   // The gripper's midpoint when its first finger touches (parameters behind the centre are
   // negative: the fingers come from behind); the action's contact is a finger radius ahead of it
@@ -165,6 +188,7 @@ TranslationalPush translationalPush(const Footprint& footprint, const Vec2& disp
   out.finger_contacts = {mid + w * across + (left.value_or(first) + r) * d, mid - w * across + (right.value_or(first) + r) * d};
   out.slide = chosen;
   out.both_fingers = both;
+  out.one_finger = one_finger;
   out.action.type = PushAction::Type::kTranslate;
   out.action.contact = mid + (first + r) * d;
   out.action.direction = d;
@@ -251,6 +275,14 @@ RotationalPush rotationalPush(const Footprint& footprint, double angle, const Pu
   const Vec2 start = out.both_fingers ? finger : Vec2(finger + w * best_normal);
   const double yaw0 = out.both_fingers ? std::atan2(force.y(), force.x())
                                        : std::atan2(best_normal.y(), best_normal.x()) - 0.5 * M_PI;
+  // One finger comes down beside the face (the arm's set-back runs along the face, not off it):
+  // descent_clearance further out, then straight in to the face before the arc. Footprints lie up
+  // to a few millimetres inside the true outline, and a finger placed a bare radius off the face
+  // lands on the object's edge.
+  if (!out.both_fingers && settings.descent_clearance > 0.0) {
+    const Vec2 p = start + settings.descent_clearance * best_normal;
+    out.action.waypoints.push_back({p.x(), p.y(), std::remainder(yaw0, 2.0 * M_PI)});
+  }
   const int steps = std::max(2, static_cast<int>(std::ceil(std::abs(angle) / (2.0 * M_PI / 180.0))));
   for (int k = 0; k <= steps; ++k) {
     const double phi = angle * static_cast<double>(k) / steps;

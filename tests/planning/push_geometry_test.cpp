@@ -53,6 +53,58 @@ TEST(TranslationalPush, TheContactSlidesToWhereBothFingersTouch) {
   EXPECT_LE(std::abs(p.slide), PushGeometrySettings{}.max_slide + 1e-12);
 }
 
+TEST(TranslationalPush, AFootprintNarrowerThanTheOpeningIsPushedByOneFingerOnTheRay) {
+  // A 9 x 3 cm box (the YCB gelatin box stood on end is 7.3 x 2.8) pushed along its length: the
+  // fingers' inner edges are 5 cm apart, so straddling the push point neither would meet it.
+  const double theta = -35.0 * kDeg;
+  const Vec2 centre(0.05, 0.02);
+  const Footprint f = computeFootprint(test::rectanglePoints(centre, 0.09, 0.03, theta));
+  ASSERT_EQ(f.status, FootprintStatus::kOk);
+  const Vec2 d(std::cos(theta), std::sin(theta)), across(-d.y(), d.x());
+  const PushGeometrySettings settings;
+  const double w = 0.5 * settings.finger_gap + settings.finger_radius;
+  for (const double side : {1.0, -1.0}) {
+    const TranslationalPush p = translationalPush(f, 0.03 * d, settings, side);
+    ASSERT_TRUE(p.ok) << p.why;
+    EXPECT_TRUE(p.one_finger);
+    EXPECT_FALSE(p.both_fingers);
+    EXPECT_NEAR(p.slide, side * w, 1e-12);  // +1: the right finger (at -across) runs on the ray
+    // The pushing finger's front meets the near end's middle (4.5 cm behind the centre, the
+    // footprint up to 2 mm inside the outline); the other finger is 2 w = 6.6 cm beside it.
+    const Vec2& pushing = p.finger_contacts[side > 0.0 ? 1 : 0];
+    EXPECT_NEAR((pushing - (centre - 0.045 * d)).norm(), 0.0, 0.003) << side;
+    // The gripper's midpoint (the action's contact) is w beside the ray from the footprint's centre.
+    EXPECT_NEAR((p.action.contact - f.centre).dot(across), side * w, 1e-9);
+    // Its path from the first touch carries the pushing finger through the centre.
+    const std::vector<GripperWaypoint> path = gripperWaypoints(p.action, settings.finger_radius);
+    const Vec2 start(path.front().x, path.front().y), end(path.back().x, path.back().y);
+    const Vec2 finger_start = start - side * w * across, finger_end = end - side * w * across;
+    EXPECT_NEAR((finger_start - f.centre).dot(across), 0.0, 1e-9);
+    EXPECT_NEAR((finger_end - finger_start).norm(), 0.03, 1e-9);
+  }
+  // Turned off, the gripper straddles the push point as the thesis' gripper does, and both fingers
+  // pass the box by.
+  PushGeometrySettings straddle = settings;
+  straddle.one_finger_when_narrow = false;
+  const TranslationalPush p = translationalPush(f, 0.03 * d, straddle);
+  ASSERT_TRUE(p.ok);
+  EXPECT_FALSE(p.one_finger);
+  EXPECT_NEAR((p.action.contact - f.centre).dot(across), 0.0, 1e-9);
+  // A hair wider than the opening (5.2 cm for 5): the fingers' sides would graze its corners by
+  // less than touch_overlap, so one finger pushes on the ray. Counting any graze, the gripper
+  // straddles the push point and relies on a corner (here it grazes one of them).
+  const Footprint flush = computeFootprint(test::rectanglePoints(centre, 0.09, 0.052, theta));
+  EXPECT_TRUE(translationalPush(flush, 0.03 * d, settings).one_finger);
+  PushGeometrySettings graze = settings;
+  graze.touch_overlap = 0.0;
+  const TranslationalPush p_graze = translationalPush(flush, 0.03 * d, graze);
+  EXPECT_FALSE(p_graze.one_finger);
+  EXPECT_NEAR((p_graze.action.contact - flush.centre).dot(across), 0.0, 1e-9);
+  // A wide face keeps both fingers (the 10 x 6 cm rectangle above, across its 10 cm face).
+  const Footprint wide = computeFootprint(test::rectanglePoints(centre, 0.10, 0.06, theta));
+  EXPECT_FALSE(translationalPush(wide, 0.03 * across, settings).one_finger);
+}
+
 TEST(RotationalPush, ContactsAvoidCornersAndFaceAgainstTheTurn) {
   const Footprint f = computeFootprint(test::rectanglePoints({0.0, 0.0}, 0.12, 0.06));
   ASSERT_EQ(f.status, FootprintStatus::kOk);
@@ -106,6 +158,50 @@ TEST(RotationalPush, ContactsAvoidCornersAndFaceAgainstTheTurn) {
   ASSERT_TRUE(can.near_circular);
   EXPECT_FALSE(rotationalPush(can, 30.0 * kDeg).ok);
   EXPECT_FALSE(rotationalPush(f, 1.0 * kDeg).ok);
+}
+
+TEST(RotationalPush, OneFingerComesDownClearOfTheFaceAndClosesTheGapFirst) {
+  // A 6 x 4 cm box: no face holds both fingers (half their span plus a radius from each end needs
+  // 2 (2.5 + 1.6) = 8.2 cm), so one finger turns it, the gripper turned a quarter along the face.
+  const Footprint f = computeFootprint(test::rectanglePoints({0.0, 0.0}, 0.06, 0.04));
+  ASSERT_EQ(f.status, FootprintStatus::kOk);
+  const PushGeometrySettings s;
+  const double w = 0.5 * s.finger_gap + s.finger_radius;
+  for (const double angle : {25.0 * kDeg, -25.0 * kDeg}) {
+    const RotationalPush p = rotationalPush(f, angle, s);
+    ASSERT_TRUE(p.ok) << p.why;
+    ASSERT_FALSE(p.both_fingers);
+    ASSERT_GE(p.action.waypoints.size(), 4u);
+    // The face's outward normal at the contact (an axis of the box).
+    const Vec2 c = p.action.contact;
+    const Vec2 n = std::abs(std::abs(c.x()) - 0.03) < std::abs(std::abs(c.y()) - 0.02) ? Vec2(c.x() > 0 ? 1 : -1, 0)
+                                                                                         : Vec2(0, c.y() > 0 ? 1 : -1);
+    // The pushing finger is the one nearer the face (the other is held 2 w further out along n).
+    const auto pushingFinger = [&](const GripperWaypoint& g) {
+      const Vec2 across(-std::sin(g.yaw), std::cos(g.yaw));
+      const Vec2 a = Vec2(g.x, g.y) + w * across, b = Vec2(g.x, g.y) - w * across;
+      return (a - c).dot(n) < (b - c).dot(n) ? a : b;
+    };
+    const GripperWaypoint& descent = p.action.waypoints[0];
+    const GripperWaypoint& touch = p.action.waypoints[1];
+    // It comes down descent_clearance beyond touching the face, then moves straight in, keeping
+    // its yaw, to a radius off the face, where the arc begins.
+    EXPECT_NEAR((pushingFinger(descent) - c).dot(n), s.finger_radius + s.descent_clearance, 1e-9);
+    EXPECT_NEAR((pushingFinger(touch) - c).dot(n), s.finger_radius, 1e-9);
+    EXPECT_NEAR((pushingFinger(touch) - c - s.finger_radius * n).norm(), 0.0, 1e-9);
+    EXPECT_NEAR(std::remainder(descent.yaw - touch.yaw, 2 * M_PI), 0.0, 1e-12);
+    // The arc from there turns the gripper by the angle about the rotation centre.
+    const GripperWaypoint& last = p.action.waypoints.back();
+    EXPECT_NEAR(std::remainder(last.yaw - touch.yaw - angle, 2 * M_PI), 0.0, 1e-9);
+    const Vec2 q = p.rotation_centre;
+    EXPECT_NEAR(std::hypot(last.x - q.x(), last.y - q.y()), std::hypot(touch.x - q.x(), touch.y - q.y()), 1e-9);
+  }
+  // Without the clearance the path starts at the touch.
+  PushGeometrySettings bare = s;
+  bare.descent_clearance = 0.0;
+  const RotationalPush p = rotationalPush(f, 25.0 * kDeg, bare);
+  ASSERT_TRUE(p.ok);
+  EXPECT_EQ(p.action.waypoints.size() + 1, rotationalPush(f, 25.0 * kDeg, s).action.waypoints.size());
 }
 
 TEST(PushGeometry, TheGripperPathIsCheckedAgainstObstacles) {

@@ -67,7 +67,8 @@ struct ExploreStep {
   double plan_seconds = 0.0;
   Eigen::Vector2d footprint_centre = Eigen::Vector2d::Zero();  // world xy of the object's centre before the push
   // rotate: the gripper's arc (rad) and the turn response it was planned with (planning/turn_response.hpp):
-  // planned.dtheta = turn_gain * arc; fingers on the face (2, or 1 on faces shorter than their span)
+  // planned.dtheta = turn_gain * arc; fingers on the face (2, or 1 on faces shorter than their span).
+  // translate: fingers 1 when the footprint is narrower than the opening between them (one pushes)
   double arc = 0.0, turn_gain = 1.0;
   int fingers = 0;
   double sensing_seconds = 0.0, perception_seconds = 0.0, physics_seconds = 0.0;

@@ -20,10 +20,20 @@ struct PushGeometrySettings {
                                   // sit finger_gap / 2 + finger_radius either side of the gripper's
   double max_slide = 0.02;        // m: the push point moves along the border at most this far to where
                                   // both fingers touch (Sec. 4.3.2 step 4); else it stays
+  bool one_finger_when_narrow = true;  // translational pushes of footprints narrower across the push
+                                       // than the opening between the fingers (neither would meet
+                                       // it) push with one finger on the push point; false: the
+                                       // gripper straddles the point and passes the object by
   double touch_tolerance = 0.003; // m: both fingers touch when their first contacts differ by at most
                                   // this along the push
+  double touch_overlap = 0.003;   // m: a translational push's finger meets the footprint only where it
+                                  // overlaps it by this much across the push (footprints lie a few mm
+                                  // inside the true outline: a 5 cm box between fingers 5 cm apart
+                                  // seemed touched at its corners, and passed between them)
   double end_margin = 0.015;      // m: rotational contacts keep this far from a hull segment's ends
                                   // (Sec. 4.3.3 step 4: the gripper slips off at corners)
+  double descent_clearance = 0.004;  // m: a one-finger rotational push comes down this much further
+                                     // off the face than touching it, and closes the gap first
   double hull_simplify = 0.002;   // m: the hull is simplified this much first (its raw segments are
                                   // the thinning grid's steps, too short to keep away from their ends)
   double min_translation = 0.005; // m: shorter planned translations give no translational push
@@ -49,6 +59,9 @@ struct TranslationalPush {
   Vec2 ray_point = Vec2::Zero();     // the farthest border point on the ray from the centre against the push
   double slide = 0.0;                // m, how far across the push the point was moved
   bool both_fingers = false;         // both fingers touch within touch_tolerance
+  bool one_finger = false;           // the footprint passes between the fingers: the gripper is set
+                                     // aside (slide = +-(finger_gap / 2 + finger_radius)) so that one
+                                     // finger runs along the ray through the centre
   std::array<Vec2, 2> finger_contacts{Vec2::Zero(), Vec2::Zero()};  // each finger's front (its centre
                                      // plus a radius along the push) when it first touches
 };
@@ -69,9 +82,12 @@ struct RotationalPush {
   double lever = 0.0;                // m: distance of the push's line of force from the centre
 };
 
-/// Sec. 4.3.2: the push that moves the footprint by `displacement` (plane frame, m).
+/// Sec. 4.3.2: the push that moves the footprint by `displacement` (plane frame, m). When the
+/// footprint would pass between the fingers (one_finger_when_narrow), `one_finger_side` picks the
+/// finger that pushes: +1 the right one (on -across of the push, across = d turned +90 deg), -1
+/// the left one; the caller tries the other when the gripper's path is blocked.
 TranslationalPush translationalPush(const Footprint& footprint, const Vec2& displacement,
-                                    const PushGeometrySettings& settings = {});
+                                    const PushGeometrySettings& settings = {}, double one_finger_side = 1.0);
 
 /// Sec. 4.3.3: the push that turns the footprint by `angle` (rad, counter-clockwise positive) about
 /// its geometric centre. The thesis' fingers are points moved along the arc; a real gripper's two
