@@ -27,9 +27,8 @@ struct PushGeometrySettings {
   double touch_tolerance = 0.003; // m: both fingers touch when their first contacts differ by at most
                                   // this along the push
   double touch_overlap = 0.003;   // m: a translational push's finger meets the footprint only where it
-                                  // overlaps it by this much across the push (footprints lie a few mm
-                                  // inside the true outline: a 5 cm box between fingers 5 cm apart
-                                  // seemed touched at its corners, and passed between them)
+                                  // overlaps it by this much across the push: a model's outline is
+                                  // uncertain by a few mm, and a graze is no contact to rely on
   double end_margin = 0.015;      // m: rotational contacts keep this far from a hull segment's ends
                                   // (Sec. 4.3.3 step 4: the gripper slips off at corners)
   double descent_clearance = 0.004;  // m: a one-finger rotational push comes down this much further
