@@ -557,14 +557,18 @@ class Explorer {
         const Vec2 translation(plan.goal.x - plan.start.x, plan.goal.y - plan.start.y);
         geometry_.height = pushHeight(top, extentAlong(problem.object.hull, translation));
         planning::TranslationalPush push = planning::translationalPush(problem.object, translation, geometry_);
-        if (push.ok && push.one_finger && planning::gripperClearance(push.action, geometry_, collision) < 0.0) {
+        double clearance = push.ok ? planning::gripperClearance(push.action, geometry_, collision) : 0.0;
+        if (push.ok && push.one_finger && clearance < 0.0) {
           // One finger pushes a narrow footprint: the other one may have room on the other side.
           planning::TranslationalPush other = planning::translationalPush(problem.object, translation, geometry_, -1.0);
-          if (other.ok && other.one_finger) push = std::move(other);
+          if (other.ok && other.one_finger) {
+            push = std::move(other);
+            clearance = planning::gripperClearance(push.action, geometry_, collision);
+          }
         }
         if (!push.ok) {
           translate.status = "not pushed: " + push.why;
-        } else if (planning::gripperClearance(push.action, geometry_, collision) < 0.0) {
+        } else if (clearance < 0.0) {
           translate.status = "not pushed: the fingers' path meets another object";
         } else {
           translate.action = toWorld(push.action, result_.T_world_plane);
