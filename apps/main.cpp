@@ -117,6 +117,12 @@ void addTrackerOptions(CLI::App* cmd, tactex::perception::SceneTrackerSettings& 
                   "ICP stages whose motion stays on the support plane (turn about its normal, slide on it): "
                   "none, coarse (default) or all")
       ->transform(CLI::CheckedTransformer(planar, CLI::ignore_case));
+  using Along = tactex::perception::TrackingSettings::CheckAlong;
+  const std::map<std::string, Along> along = {{"either", Along::kEither}, {"minus", Along::kMinus}};
+  cmd->add_option("--check-along", ts.tracking.check_along,
+                  "Where the inverse check measures the loop: at C-'s points or C+'s, whichever passes (either, "
+                  "default), or at C-'s only (minus)")
+      ->transform(CLI::CheckedTransformer(along, CLI::ignore_case));
 }
 
 }  // namespace

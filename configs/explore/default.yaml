@@ -37,12 +37,15 @@ tracking:
   enlarge_states: 3
   fill_by_color: true
   fill_to_support: true
+  free_space_grazing_deg: 15.0
   free_space_lateral: 0.006
   free_space_margin: 0.01
   free_space_min_points: 100
+  hole_fill: {depth_tolerance: 0.01, enabled: true, max_fraction: 0.3, min_consistent: 0.95, min_measured: 0.5}
   icp:
     average_directions: true
     average_max_loop_deg: 3.0
+    check_along: either
     check_inverse: true
     check_max_distance: 0.03
     check_min_points: 600

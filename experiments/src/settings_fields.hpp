@@ -82,6 +82,15 @@ void visitFields(V& v, perception::ColorBorderSettings& s) {
 }
 
 template <class V>
+void visitFields(V& v, perception::HoleFillSettings& s) {
+  v.value("enabled", s.enabled);
+  v.value("max_fraction", s.max_fraction);
+  v.value("depth_tolerance", s.depth_tolerance);
+  v.value("min_measured", s.min_measured);
+  v.value("min_consistent", s.min_consistent);
+}
+
+template <class V>
 void visitFields(V& v, perception::TrackingSettings& s) {
   v.section("icp", [&] {
     v.value("max_iterations", s.icp.max_iterations);
@@ -107,6 +116,8 @@ void visitFields(V& v, perception::TrackingSettings& s) {
   v.value("max_inverse_displacement", s.max_inverse_displacement);
   v.value("max_inverse_rotation_deg", s.max_inverse_rotation_deg);
   v.value("check_inverse", s.check_inverse);
+  using C = perception::TrackingSettings::CheckAlong;
+  v.choice("check_along", s.check_along, Names<C>{{"either", C::kEither}, {"minus", C::kMinus}});
   v.value("check_min_points", s.check_min_points);
   v.value("check_max_distance", s.check_max_distance);
   using P = perception::TrackingSettings::Planar;
@@ -141,6 +152,7 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.value("fill_to_support", s.fill_to_support);
   v.value("fill_by_color", s.fill_by_color);
   v.section("color_border", [&] { visitFields(v, s.color_border); });
+  v.section("hole_fill", [&] { visitFields(v, s.hole_fill); });
   v.value("min_moved_pixels", s.min_moved_pixels);
   v.value("min_component_pixels", s.min_component_pixels);
   v.value("max_motion", s.max_motion);
@@ -154,6 +166,7 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.value("free_space_margin", s.free_space_margin);
   v.value("free_space_lateral", s.free_space_lateral);
   v.value("free_space_min_points", s.free_space_min_points);
+  v.value("free_space_grazing_deg", s.free_space_grazing_deg);
   v.value("model_support_margin", s.model_support_margin);
   v.value("split_motions", s.split_motions);
   v.value("split_distance", s.split_distance);

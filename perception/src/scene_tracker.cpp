@@ -22,6 +22,7 @@ std::string SceneTrackerSettings::validate() const {
   if (std::string p = model.validate(); !p.empty()) return "model: " + p;
   if (std::string p = projection.validate(); !p.empty()) return "projection: " + p;
   if (std::string p = color_border.validate(); !p.empty()) return "color_border: " + p;
+  if (std::string p = hole_fill.validate(); !p.empty()) return "hole_fill: " + p;
   if (!(support_margin >= 0.0)) return "support_margin must be >= 0";
   if (min_moved_pixels < 1) return "min_moved_pixels must be >= 1";
   if (enlarge_below < 0 || enlarge_states < 1) return "enlarge_below must be >= 0 and enlarge_states >= 1";
@@ -30,6 +31,7 @@ std::string SceneTrackerSettings::validate() const {
   if (min_component_pixels < 1) return "min_component_pixels must be >= 1";
   if (!(max_free_space > 0.0) || !(free_space_margin >= 0.0) || !(free_space_lateral >= 0.0) || free_space_min_points < 1)
     return "max_free_space must be positive, free_space_margin >= 0 and free_space_min_points >= 1";
+  if (!(free_space_grazing_deg >= 0.0 && free_space_grazing_deg < 90.0)) return "free_space_grazing_deg must be in [0, 90)";
   if (!(relocalize_max_free_space >= 0.0) || !(relocalize_tie >= 0.0) || !(relocalize_turn_cost >= 0.0))
     return "relocalize_max_free_space, relocalize_tie and relocalize_turn_cost must be >= 0";
   if (!(model_support_margin >= 0.0)) return "model_support_margin must be >= 0";
@@ -243,6 +245,7 @@ ProjectedMask SceneTracker::projectedMask(const ObjectModel& model, int state) c
   const Isometry3 T_camera_obj = model.T_camera_obj(state);
   ProjectedMask out = projectAt(points, T_camera_obj, view);
   if (settings_.fill_to_support) fillToSupport(out, points, T_camera_obj, view);
+  if (settings_.hole_fill.enabled) fillEnclosedHoles(out, view, foreground_.at(static_cast<size_t>(state)), settings_.hole_fill);
   if (settings_.color_border.enabled && view.frame.color.sameSize(view.width(), view.height()))
     settleBorderByColor(out, view.frame.color, view.frame.depth, settings_.color_border);
   return out;
@@ -573,10 +576,15 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   if (report.tracking.status == TrackingStatus::kOk && settings_.max_free_space < 1.0 &&
       model.pointsAt(n).size() >= static_cast<size_t>(settings_.free_space_min_points)) {
     const Eigen::Isometry3f T = (report.tracking.T_motion * model.T_camera_obj(n)).cast<float>();
-    std::vector<Eigen::Vector3f> moved_points;
+    std::vector<Eigen::Vector3f> moved_points, moved_normals;
     moved_points.reserve(model.pointsAt(n).size());
     for (const Eigen::Vector3f& p : model.pointsAt(n)) moved_points.push_back(T * p);
-    report.free_space = freeSpaceFraction(moved_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
+    const bool current = model.segmentStart() <= n;  // pointsAt(n) are points(), whose normals are known
+    if (current)
+      for (const Eigen::Vector3f& normal : model.normals()) moved_normals.push_back(T.linear() * normal);
+    report.free_space = freeSpaceFraction(moved_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin,
+                                          settings_.free_space_lateral, current ? &moved_normals : nullptr,
+                                          settings_.free_space_grazing_deg);
     if (report.free_space > settings_.max_free_space) report.tracking.status = TrackingStatus::kInconsistent;
   }
   // 4d. Part of the model moved (two touching objects in one model, one of them pushed): the
@@ -860,10 +868,12 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
     bool ok = false;
     const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, settings_.tracking, support_normal, ok);
     if (!ok) return;
-    std::vector<Eigen::Vector3f> candidate_points;
+    std::vector<Eigen::Vector3f> candidate_points, candidate_normals;
     const Eigen::Isometry3f T = r.T_target_source.cast<float>();
     for (const Eigen::Vector3f& p : points) candidate_points.push_back(T * p);
-    const double fs = freeSpaceFraction(candidate_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
+    for (const Eigen::Vector3f& normal : normals) candidate_normals.push_back(T.linear() * normal);
+    const double fs = freeSpaceFraction(candidate_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin,
+                                        settings_.free_space_lateral, &candidate_normals, settings_.free_space_grazing_deg);
     const double tilt = std::acos(std::clamp((r.T_target_source.linear() * up).dot(up), -1.0, 1.0)) * 180.0 / M_PI;
     if (fs <= settings_.relocalize_max_free_space && tilt <= settings_.max_tilt_deg) accepted.push_back({true, r, fs, tilt});
   };

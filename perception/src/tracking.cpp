@@ -239,20 +239,30 @@ TrackingResult trackMotion(const Observation& P, const Observation& Q, const std
   const Isometry3 loop = r.backward.T_target_source * r.T_motion;  // P -> Q -> P: identity if consistent
   r.inverse_rotation_deg = Eigen::AngleAxisd(loop.linear()).angle() * 180.0 / M_PI;
   r.inverse_translation = (loop * minus_source.centroid - minus_source.centroid).norm();
-  double sum = 0.0;
-  size_t n = 0;
-  for (size_t k = 0; k < minus_source.points.size(); ++k) {
-    const Eigen::Vector3d p = minus_source.points[k].cast<double>(), normal = minus_source.normals[k].cast<double>();
-    if (!normal.allFinite()) continue;
-    const double d = normal.dot(loop * p - p);
-    sum += d * d;
-    ++n;
-  }
-  r.inverse_displacement = n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
-  const bool consistent = r.inverse_displacement <= settings.max_inverse_displacement &&
+  // The loop's displacement along each point's normal, RMS: at C-'s points (in P) the loop P -> Q -> P,
+  // at C+'s points (in Q) the loop Q -> P -> Q.
+  const auto normalDisplacement = [](const Source& source, const Isometry3& M) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t k = 0; k < source.points.size(); ++k) {
+      const Eigen::Vector3d p = source.points[k].cast<double>(), normal = source.normals[k].cast<double>();
+      if (!normal.allFinite()) continue;
+      const double d = normal.dot(M * p - p);
+      sum += d * d;
+      ++n;
+    }
+    return n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+  };
+  r.inverse_displacement = normalDisplacement(minus_source, loop);
+  r.inverse_displacement_plus = normalDisplacement(plus_source, r.T_motion * r.backward.T_target_source);
+  const bool minus_closes = r.inverse_displacement <= settings.max_inverse_displacement;
+  const bool closes = minus_closes || (settings.check_along == TrackingSettings::CheckAlong::kEither &&
+                                       r.inverse_displacement_plus <= settings.max_inverse_displacement);
+  const bool consistent = closes &&
                           (settings.max_inverse_rotation_deg <= 0.0 || r.inverse_rotation_deg <= settings.max_inverse_rotation_deg);
   r.check = consistent ? InverseCheck::kPassed : InverseCheck::kFailed;
-  if (consistent && settings.average_directions && r.inverse_rotation_deg <= settings.average_max_loop_deg) {
+  if (consistent && settings.average_directions && r.inverse_rotation_deg <= settings.average_max_loop_deg &&
+      minus_closes) {
     // Both directions measured the same motion: take the midpoint of T_forward and T_backward^-1 on
     // SE(3) (T_forward exp(log(T_forward^-1 T_backward^-1) / 2)), which halves independent errors.
     const Isometry3 delta = r.T_motion.inverse() * r.backward.T_target_source.inverse();

@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
 namespace tactex::perception {
 namespace {
 
@@ -58,6 +62,36 @@ TEST(FreeSpace, PointsInFrontOfTheMeasuredSurfaceAreSeenThroughAndUnmeasuredPixe
   EXPECT_EQ(f[5], -1);
   EXPECT_DOUBLE_EQ(freeSpaceFraction(points, view, view.intrinsics, cs, margin, lateral), 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(freeSpaceFraction({}, view, view.intrinsics, cs, margin, lateral), 0.0);
+}
+
+TEST(FreeSpace, PointsOnAFaceSeenEdgeOnAreNotCountedWhenTheirNormalsAreGiven) {
+  // Four points 20 cm in front of the wall, all seen through: their normals face the camera, lie 10
+  // and 20 deg off perpendicular to the ray, and are unknown. With grazing_deg 15 only the one
+  // within 15 deg of perpendicular drops out.
+  const Observation view = wallView(kW);
+  const ChangeSetSettings cs;
+  const double margin = 0.01, lateral = 0.006, kDeg = M_PI / 180.0;
+  const std::vector<Eigen::Vector3f> points = {at(view, 10, 15, 0.8f), at(view, 12, 15, 0.8f), at(view, 14, 15, 0.8f),
+                                               at(view, 16, 15, 0.8f)};
+  // A normal at `off` rad from perpendicular to point k's ray (turned from the ray's perpendicular
+  // towards the camera).
+  const auto tilted = [&](size_t k, double off) {
+    const Eigen::Vector3f ray = points[k].normalized();
+    const Eigen::Vector3f side = ray.cross(Eigen::Vector3f::UnitY()).normalized();
+    return (static_cast<float>(std::cos(off)) * side - static_cast<float>(std::sin(off)) * ray).eval();
+  };
+  const std::vector<Eigen::Vector3f> normals = {-points[0].normalized(), tilted(1, 10.0 * kDeg), tilted(2, 20.0 * kDeg),
+                                                Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN())};
+  const std::vector<std::int8_t> all = seenThrough(points, view, view.intrinsics, cs, margin, lateral);
+  EXPECT_EQ(all, (std::vector<std::int8_t>{1, 1, 1, 1}));
+  EXPECT_EQ(seenThrough(points, view, view.intrinsics, cs, margin, lateral, &normals, 0.0), all) << "0 deg: every point";
+  EXPECT_EQ(seenThrough(points, view, view.intrinsics, cs, margin, lateral, &normals, 15.0),
+            (std::vector<std::int8_t>{1, -1, 1, 1}));
+  EXPECT_EQ(seenThrough(points, view, view.intrinsics, cs, margin, lateral, &normals, 25.0),
+            (std::vector<std::int8_t>{1, -1, -1, 1}));
+  EXPECT_DOUBLE_EQ(freeSpaceFraction(points, view, view.intrinsics, cs, margin, lateral, &normals, 25.0), 1.0);
+  const std::vector<Eigen::Vector3f> too_few(2, Eigen::Vector3f::UnitZ());
+  EXPECT_THROW(seenThrough(points, view, view.intrinsics, cs, margin, lateral, &too_few, 15.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -485,6 +485,44 @@ TEST(SceneTracker, ATallBoxPushedAwaySeesTheFarPartOfItsTopAgainstTheDarkBeyondT
   }
 }
 
+TEST(SceneTracker, ATallBoxPushedAwayIsCheckedAlongWhatItsThinCPlusShows) {
+  // The tabletop's cereal box (19 x 7 x 28 cm) as on seed 2's exploration, pushed 5 cm away from the
+  // camera: its front face moves back (C-, thousands of points), and C+ is little more than the strip
+  // of its top that appears against the dark beyond the table. That strip slides along the top, so
+  // C+ -> P is known only across it: the loop measured at C-'s points shows the slide, at C+'s own
+  // points it does not.
+  Scene scene = test::singleBoxScene({0.19, 0.07, 0.28});
+  scene.objects[0].T_world_object = fromPose2({0.02, 0.22, -10.0 * kDeg}, 0.14);
+  for (const auto along : {TrackingSettings::CheckAlong::kEither, TrackingSettings::CheckAlong::kMinus}) {
+    World world(scene);
+    SceneTrackerSettings settings;
+    settings.tracking.check_along = along;
+    SceneTracker tracker(world.camera(), settings);
+    tracker.start(world.observe());
+    world.push(0, 0.008, 0.048, 0.4);
+    const StepReport r = tracker.step(world.observe(), frontFace(world, 0, 0));
+    ASSERT_EQ(r.outcome, StepOutcome::kMoved) << describe(r);
+    ASSERT_EQ(tracker.models().size(), 1u);
+    const bool either = along == TrackingSettings::CheckAlong::kEither;
+    const Error e = poseError(modelMotion(tracker.models()[0], 0, 1), world.cameraMotion(0, 1, 0), world.centroidCamera(0, 0));
+    std::cout << "[ measured ] checked at " << (either ? "C- or C+" : "C-") << ": " << describe(r) << "; at C+ "
+              << r.tracking.inverse_displacement_plus * 1e3 << " mm; motion error " << e.mm << " mm, " << e.deg << " deg\n";
+    ASSERT_EQ(r.tracking.check == InverseCheck::kSkipped, false) << "the test needs a C+ large enough to check";
+    ASSERT_GT(r.minus, 4 * r.plus) << "the test needs a thin C+";
+    if (!either) {  // what it is for: C-'s points see the strip's slide
+      EXPECT_EQ(r.tracking.check, InverseCheck::kFailed) << describe(r);
+      EXPECT_GT(r.tracking.inverse_displacement, settings.tracking.max_inverse_displacement);
+      continue;
+    }
+    EXPECT_EQ(r.tracking.status, TrackingStatus::kOk) << describe(r);
+    EXPECT_EQ(r.tracking.check, InverseCheck::kPassed);
+    EXPECT_FALSE(r.relocalized);
+    EXPECT_FALSE(r.tracking.averaged) << "a slid C+ -> P is not averaged in";
+    EXPECT_LE(e.mm, 3.0);
+    EXPECT_LE(e.deg, 1.0);
+  }
+}
+
 /// Recall and false-positive rate (per truth pixel) of a mask, and how many truth pixels the view
 /// never measured.
 struct Fill {

@@ -6,6 +6,7 @@
 #include <tactex/perception/candidates.hpp>
 #include <tactex/perception/change_sets.hpp>
 #include <tactex/perception/color_border.hpp>
+#include <tactex/perception/hole_fill.hpp>
 #include <tactex/perception/model_refinement.hpp>
 #include <tactex/perception/object_model.hpp>
 #include <tactex/perception/projection.hpp>
@@ -34,6 +35,8 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   bool fill_by_color = true;  // ... and where depth cannot decide (the object's foot at the support's
                               // height, unmeasured strips along its silhouette), a column pixel whose
                               // colour is nearer the object's just above than the support's around
+  HoleFillSettings hole_fill;  // segmentation masks' enclosed holes filled where the view shows the object's
+                               // surface (fillEnclosedHoles); tracking does not use them
   ColorBorderSettings color_border;  // segmentation masks' borders settled by the colour image
                                      // (settleBorderByColor); tracking does not use them
   double support_margin = 0.008;  // m: points this close to the plane are support, never matched by ICP
@@ -60,6 +63,9 @@ struct SceneTrackerSettings {  // one config fans out to the steps
   double free_space_margin = 0.01;  // m, at least; tau(z) of the change sets when larger
   double free_space_lateral = 0.006;  // m: a model this far off (drift) does not count along its silhouette
   int free_space_min_points = 100;  // models with fewer points are not tested
+  double free_space_grazing_deg = 15.0;  // deg: model points whose normal is within this of perpendicular to
+                                        // their camera ray are not tested (a face seen edge-on: its few
+                                        // pixels measure what lies behind it); 0: every point
   bool split_motions = false;  // a new model whose change sets no single motion explains is tried as two
   double split_distance = 0.005;  // m: change-set points the estimate carries this close to the other view
                                   // are the first object, the rest the second (see SceneTracker::step);
@@ -163,6 +169,7 @@ class SceneTracker {
 
   /// The model's mask in `state` by projection (thesis Sec. 3.4), occlusion-tested against that view;
   /// with fill_to_support, completed below the model down to the support (fillToSupport); with
+  /// hole_fill.enabled, its enclosed holes filled where the view shows the object (fillEnclosedHoles); with
   /// color_border.enabled, its border settled on the view's colour image (settleBorderByColor). The
   /// segmentation: tracking itself uses what the model holds only.
   ProjectedMask projectedMask(const ObjectModel& model, int state) const;

@@ -43,12 +43,18 @@ struct TrackingSettings {
                                  // coarse distance) of the source's box
   int min_points = 100;          // fewer source points: kTooFewPoints
   double min_fitness = 0.3;      // final fraction of source points with a correspondence, else kNotConverged
-  double max_inverse_displacement = 0.003;  // m: RMS over C- of the loop's displacement along each
-                                           // point's normal (forward then backward must come back) ...
+  double max_inverse_displacement = 0.003;  // m: RMS of the loop's displacement along each point's
+                                           // normal (forward then backward must come back) ...
   double max_inverse_rotation_deg = 0.0;   // deg: ... and, when > 0, the loop's angle at most this. The
                                            // normal displacement ignores slides the surface cannot show
                                            // (a cylinder turning about its axis), the angle does not
   bool check_inverse = true;
+  enum class CheckAlong { kEither, kMinus };
+  CheckAlong check_along = CheckAlong::kEither;  // kMinus: the loop is measured at C-'s points. kEither: at
+                                           // C-'s or at C+'s, whichever passes. C+ -> P is known only
+                                           // in the directions C+ shows (a tall box pushed away from the
+                                           // camera leaves in C+ a thin strip of its top, which slides
+                                           // along the top), and C+'s own points do not see those slides
   int check_min_points = 600;          // a C+ smaller than this (or min_points) skips the check: too little to hold a motion
   double check_max_distance = 0.03;    // m: the check (from T_forward^-1) skips coarse stages wider than this
   enum class Planar { kNone, kCoarse, kAll };
@@ -59,7 +65,9 @@ struct TrackingSettings {
                                    // sideways) otherwise lets the far-off start tip it over
   bool average_directions = true;      // when the check passes with a loop angle below average_max_loop_deg,
   double average_max_loop_deg = 3.0;   // T is the midpoint of T_forward and T_backward^-1 (a turn about a
-                                       // symmetry axis, larger, is not averaged: the forward one is kept)
+                                       // symmetry axis, larger, is not averaged: the forward one is kept),
+                                       // and only when the loop passes at C-'s points (a slid C+ -> P
+                                       // passed at C+'s own is not averaged in)
   std::string validate() const;
 };
 
@@ -85,6 +93,7 @@ struct TrackingResult {
   double inverse_rotation_deg = 0.0;   // angle of the loop T_backward T_forward
   double inverse_translation = 0.0;    // m, the loop's displacement of the C- centroid
   double inverse_displacement = 0.0;   // m, RMS over C- of the loop's displacement along the normals
+  double inverse_displacement_plus = 0.0;  // m, the same over C+ (the loop Q -> P -> Q at C+'s points)
   size_t minus_points = 0, plus_points = 0;
   int iterations = 0;                  // forward, all stages
   double fitness = 0.0, inlier_rmse = 0.0;  // forward, final stage (m)
