@@ -120,7 +120,7 @@ void addTrackerOptions(CLI::App* cmd, tactex::perception::SceneTrackerSettings& 
   using Along = tactex::perception::TrackingSettings::CheckAlong;
   const std::map<std::string, Along> along = {{"either", Along::kEither}, {"minus", Along::kMinus}};
   cmd->add_option("--check-along", ts.tracking.check_along,
-                  "Where the inverse check measures the loop: at C-'s points or C+'s, whichever passes (either, "
+                  "Where the inverse check measures the loop: at C-'s points, or at C+'s when C+ is small (either, "
                   "default), or at C-'s only (minus)")
       ->transform(CLI::CheckedTransformer(along, CLI::ignore_case));
 }

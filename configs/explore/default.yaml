@@ -49,6 +49,7 @@ tracking:
     check_inverse: true
     check_max_distance: 0.03
     check_min_points: 600
+    check_plus_max_share: 0.25
     coarse_damping: 0.0001
     coarse_distances: [0.12, 0.06, 0.03, 0.015]
     coarse_max_iterations: 20

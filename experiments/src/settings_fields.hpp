@@ -118,6 +118,7 @@ void visitFields(V& v, perception::TrackingSettings& s) {
   v.value("check_inverse", s.check_inverse);
   using C = perception::TrackingSettings::CheckAlong;
   v.choice("check_along", s.check_along, Names<C>{{"either", C::kEither}, {"minus", C::kMinus}});
+  v.value("check_plus_max_share", s.check_plus_max_share);
   v.value("check_min_points", s.check_min_points);
   v.value("check_max_distance", s.check_max_distance);
   using P = perception::TrackingSettings::Planar;

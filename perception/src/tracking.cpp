@@ -29,6 +29,7 @@ std::string TrackingSettings::validate() const {
   if (min_points < 3) return "min_points must be >= 3";
   if (!(min_fitness >= 0.0 && min_fitness <= 1.0)) return "min_fitness must be in [0, 1]";
   if (!(max_inverse_displacement > 0.0 && max_inverse_rotation_deg >= 0.0)) return "inverse-check limits must be positive";
+  if (!(check_plus_max_share >= 0.0)) return "check_plus_max_share must be >= 0";
   return "";
 }
 
@@ -256,7 +257,8 @@ TrackingResult trackMotion(const Observation& P, const Observation& Q, const std
   r.inverse_displacement = normalDisplacement(minus_source, loop);
   r.inverse_displacement_plus = normalDisplacement(plus_source, r.T_motion * r.backward.T_target_source);
   const bool minus_closes = r.inverse_displacement <= settings.max_inverse_displacement;
-  const bool closes = minus_closes || (settings.check_along == TrackingSettings::CheckAlong::kEither &&
+  const bool small_plus = static_cast<double>(r.plus_points) <= settings.check_plus_max_share * static_cast<double>(r.minus_points);
+  const bool closes = minus_closes || (settings.check_along == TrackingSettings::CheckAlong::kEither && small_plus &&
                                        r.inverse_displacement_plus <= settings.max_inverse_displacement);
   const bool consistent = closes &&
                           (settings.max_inverse_rotation_deg <= 0.0 || r.inverse_rotation_deg <= settings.max_inverse_rotation_deg);

@@ -521,6 +521,15 @@ TEST(SceneTracker, ATallBoxPushedAwayIsCheckedAlongWhatItsThinCPlusShows) {
     EXPECT_LE(e.mm, 3.0);
     EXPECT_LE(e.deg, 1.0);
   }
+  // A C+ above check_plus_max_share of C- (here about a tenth) is checked at C-'s points only.
+  World world(scene);
+  SceneTrackerSettings settings;
+  settings.tracking.check_plus_max_share = 0.05;
+  SceneTracker tracker(world.camera(), settings);
+  tracker.start(world.observe());
+  world.push(0, 0.008, 0.048, 0.4);
+  const StepReport r = tracker.step(world.observe(), frontFace(world, 0, 0));
+  EXPECT_EQ(r.tracking.check, InverseCheck::kFailed) << describe(r);
 }
 
 /// Recall and false-positive rate (per truth pixel) of a mask, and how many truth pixels the view

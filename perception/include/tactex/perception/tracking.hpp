@@ -50,11 +50,15 @@ struct TrackingSettings {
                                            // (a cylinder turning about its axis), the angle does not
   bool check_inverse = true;
   enum class CheckAlong { kEither, kMinus };
-  CheckAlong check_along = CheckAlong::kEither;  // kMinus: the loop is measured at C-'s points. kEither: at
-                                           // C-'s or at C+'s, whichever passes. C+ -> P is known only
-                                           // in the directions C+ shows (a tall box pushed away from the
-                                           // camera leaves in C+ a thin strip of its top, which slides
-                                           // along the top), and C+'s own points do not see those slides
+  CheckAlong check_along = CheckAlong::kEither;  // kMinus: the loop is measured at C-'s points. kEither: also
+                                           // at C+'s, when C+ holds at most check_plus_max_share of C-'s
+                                           // points. A small C+ -> P is known only in the directions C+
+                                           // shows (a tall box pushed away from the camera leaves in C+
+                                           // a thin strip of its top, which slides along the top), and
+                                           // C+'s own points do not see those slides
+  double check_plus_max_share = 0.25;      // kEither: a C+ larger than this share of C- is checked at C-'s points
+                                           // only (a C+ that large holds the motion: a loop its own points
+                                           // pass and C-'s fail is a wrong forward motion)
   int check_min_points = 600;          // a C+ smaller than this (or min_points) skips the check: too little to hold a motion
   double check_max_distance = 0.03;    // m: the check (from T_forward^-1) skips coarse stages wider than this
   enum class Planar { kNone, kCoarse, kAll };
