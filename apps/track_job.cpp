@@ -197,7 +197,8 @@ TrackSummary trackCapture(const TrackOptions& options, const Scene* scene) {
          {"tracking", {{"status", perception::toString(tr.status)}, {"check", perception::toString(tr.check)},
                        {"T_motion_camera", matrix(tr.T_motion)}, {"fitness", tr.fitness}, {"inlier_rmse_m", tr.inlier_rmse},
                        {"iterations", tr.iterations}, {"inverse_rotation_deg", tr.inverse_rotation_deg},
-                       {"inverse_translation_m", tr.inverse_translation}, {"inverse_displacement_m", tr.inverse_displacement}, {"inverse_displacement_plus_m", tr.inverse_displacement_plus},
+                       {"inverse_translation_m", tr.inverse_translation}, {"inverse_displacement_m", tr.inverse_displacement},
+                       {"inverse_displacement_plus_m", tr.inverse_displacement_plus},
                        {"averaged", tr.averaged}, {"tilt_deg", r.tilt_deg}, {"free_space", r.free_space}}},
          {"seconds", {{"change_sets", r.seconds_change_sets}, {"tracking", r.seconds_tracking}, {"model", r.seconds_model},
                       {"total", r.seconds_total}}}});

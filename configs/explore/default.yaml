@@ -80,6 +80,7 @@ tracking:
   projection: {close_radius: 1, occlusion_tolerance: 0.01, see_through_tolerance: 0.015, splat_size: 0.002}
   relocalize: true
   relocalize_max_free_space: 0.03
+  relocalize_min_fitness: 0.0
   relocalize_tie: 0.05
   relocalize_turn_cost: 0.1
   split_distance: 0.005

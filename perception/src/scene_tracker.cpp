@@ -34,6 +34,7 @@ std::string SceneTrackerSettings::validate() const {
   if (!(free_space_grazing_deg >= 0.0 && free_space_grazing_deg < 90.0)) return "free_space_grazing_deg must be in [0, 90)";
   if (!(relocalize_max_free_space >= 0.0) || !(relocalize_tie >= 0.0) || !(relocalize_turn_cost >= 0.0))
     return "relocalize_max_free_space, relocalize_tie and relocalize_turn_cost must be >= 0";
+  if (!(relocalize_min_fitness >= 0.0 && relocalize_min_fitness <= 1.0)) return "relocalize_min_fitness must be in [0, 1]";
   if (!(model_support_margin >= 0.0)) return "model_support_margin must be >= 0";
   if (!(split_distance > 0.0)) return "split_distance must be positive";
   if (!(split_min_explained >= 0.0 && split_min_explained <= 1.0 && split_min_gain >= 0.0))
@@ -867,7 +868,7 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
   const auto test = [&](const Isometry3& h) {  // accepted gets the registration when the view accepts it
     bool ok = false;
     const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, settings_.tracking, support_normal, ok);
-    if (!ok) return;
+    if (!ok || r.fitness < settings_.relocalize_min_fitness) return;
     std::vector<Eigen::Vector3f> candidate_points, candidate_normals;
     const Eigen::Isometry3f T = r.T_target_source.cast<float>();
     for (const Eigen::Vector3f& p : points) candidate_points.push_back(T * p);

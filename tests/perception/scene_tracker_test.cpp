@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
@@ -715,6 +716,17 @@ TEST(SceneTracker, MisuseThrowsAndLeavesTheTrackerUsable) {
   bad = {};
   bad.tracking.min_points = 1;
   EXPECT_THROW(SceneTracker(world.camera(), bad), std::invalid_argument);
+  // The fourteenth session's keys.
+  for (const auto& spoil : std::vector<std::function<void(SceneTrackerSettings&)>>{
+           [](SceneTrackerSettings& s) { s.free_space_grazing_deg = 90.0; },
+           [](SceneTrackerSettings& s) { s.relocalize_min_fitness = 1.5; },
+           [](SceneTrackerSettings& s) { s.hole_fill.min_consistent = -0.1; },
+           [](SceneTrackerSettings& s) { s.tracking.check_plus_max_share = -1.0; }}) {
+    bad = {};
+    spoil(bad);
+    EXPECT_NE(bad.validate(), "");
+    EXPECT_THROW(SceneTracker(world.camera(), bad), std::invalid_argument);
+  }
 }
 
 }  // namespace

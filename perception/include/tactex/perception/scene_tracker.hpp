@@ -93,6 +93,8 @@ struct SceneTrackerSettings {  // one config fans out to the steps
                                       // an object by tens of degrees, and a box's half-turned twin that
                                       // explained 0.09 more of a model than its true, 2 degree, motion
                                       // (the tabletop's cereal box, one 9 cm push) is not kept
+  double relocalize_min_fitness = 0.0;  // a hypothesis registered with a lower fitness is not accepted (on top
+                                        // of tracking.min_fitness); 0: that alone
   std::string validate() const;
 };
 
