@@ -607,12 +607,15 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   if (may_part && (seen_through || own)) {
     const Eigen::Isometry3f T_n = model.T_camera_obj(n).cast<float>();
     const Eigen::Isometry3f T = (own ? own->T_motion : report.tracking.T_motion).cast<float>();
-    std::vector<Eigen::Vector3f> at_n, moved_points;
+    std::vector<Eigen::Vector3f> at_n, moved_points, at_n_normals, moved_normals;
     for (const Eigen::Vector3f& p : model.points()) at_n.push_back(T_n * p), moved_points.push_back(T * (T_n * p));
-    const std::vector<std::int8_t> if_moved = seenThrough(moved_points, Q, camera_.K, settings_.change_sets,
-                                                          settings_.free_space_margin, settings_.free_space_lateral);
+    for (const Eigen::Vector3f& normal : model.normals())
+      at_n_normals.push_back(T_n.linear() * normal), moved_normals.push_back(T.linear() * (T_n.linear() * normal));
+    const double grazing = settings_.free_space_grazing_deg;
+    const std::vector<std::int8_t> if_moved = seenThrough(moved_points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin,
+                                                          settings_.free_space_lateral, &moved_normals, grazing);
     const std::vector<std::int8_t> if_still = seenThrough(at_n, Q, camera_.K, settings_.change_sets, settings_.free_space_margin,
-                                                          settings_.free_space_lateral);
+                                                          settings_.free_space_lateral, &at_n_normals, grazing);
     std::vector<Eigen::Vector3f> labelled;
     std::vector<bool> labelled_still;
     for (size_t i = 0; i < at_n.size(); ++i) {
@@ -626,16 +629,18 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
       const float reach = 0.05f;  // m: farther from every labelled point, a point stays with the moved part
       const solvers::NearestNeighborTarget index(labelled, {}, reach);
       std::vector<bool> still(at_n.size(), false);
-      std::vector<Eigen::Vector3f> moving_part, still_part;
+      std::vector<Eigen::Vector3f> moving_part, still_part, moving_normals, still_normals;
       for (size_t i = 0; i < at_n.size(); ++i) {
         solvers::TargetPoint hit;
         still[i] = index.find(model.points()[i], reach, hit) && labelled_still[static_cast<size_t>(hit.index)];
         (still[i] ? still_part : moving_part).push_back(still[i] ? at_n[i] : moved_points[i]);
+        (still[i] ? still_normals : moving_normals).push_back(still[i] ? at_n_normals[i] : moved_normals[i]);
       }
-      const auto fraction = [&](const std::vector<Eigen::Vector3f>& points) {
-        return freeSpaceFraction(points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral);
+      const auto fraction = [&](const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& normals) {
+        return freeSpaceFraction(points, Q, camera_.K, settings_.change_sets, settings_.free_space_margin, settings_.free_space_lateral,
+                                 &normals, grazing);
       };
-      const double moving_free = fraction(moving_part), still_free = fraction(still_part);
+      const double moving_free = fraction(moving_part, moving_normals), still_free = fraction(still_part, still_normals);
       if (still_part.size() >= enough && moving_part.size() >= enough && moving_free <= settings_.max_free_space &&
           still_free <= settings_.max_free_space) {
         parted = model.splitOff(still, "o" + std::to_string(next_id_++));
