@@ -133,4 +133,6 @@ refine:
   solver: {loss: huber, loss_scale: 0.0015, max_correspondence_distance: 0.006, max_normal_angle_deg: 45.0,
     max_points_per_view: 300, min_pair_correspondences: 100, outer_iterations: 8, point_sigma: 0.0015,
     rotation_tolerance: 0.0002, solver_iterations: 15, translation_tolerance: 0.0001}
+  turn_search: {candidates: 3, clash: 0.01, enabled: true, every_link: false, gate: 0.003, max_points: 1500,
+    max_ratio: 0.5, min_agreement_ratio: 1.5, min_drop: 0.01, reach: 0.03, step_deg: 10.0, window: 4}
   whole_views: true

@@ -265,6 +265,12 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
                           {"views", r.views}, {"view_states", r.view_states}, {"view_points", r.view_points}, {"priors", r.priors}, {"pairs", r.pairs}, {"outer_iterations", r.outer_iterations},
                           {"solver_iterations", r.solver_iterations}, {"initial_cost", r.initial_cost},
                           {"final_cost", r.final_cost}, {"seconds", r.seconds}};
+      json turns = json::array();
+      for (const perception::LinkTurnSearch& l : r.turn_searches)
+        turns.push_back({{"state", l.state}, {"corrected", l.search.corrected}, {"turn_deg", l.search.turn_deg},
+                         {"clashes_before", l.search.clashes_before}, {"clashes_after", l.search.clashes_after},
+                         {"agreement_before", l.search.agreement_before}, {"agreement_after", l.search.agreement_after}});
+      oj["refinement"]["turn_search"] = std::move(turns);
     }
     // The pose chain per state (the model's, refined when refinement ran, and as tracked), and its
     // errors from state 0 where the capture has the truth: per state, and the median over the

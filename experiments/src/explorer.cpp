@@ -703,6 +703,7 @@ void refineExploredObject(perception::SceneTracker& tracker, ExploredObject& o, 
   out.solver_iterations = r.multiview.solver_iterations;
   out.initial_cost = r.multiview.initial_cost;
   out.final_cost = r.multiview.final_cost;
+  out.turn_searches = r.turn_searches;
   out.seconds = since(t);
 }
 

@@ -291,6 +291,21 @@ void visitFields(V& v, RefineSection& s) {
     v.value("translation_tolerance", o.translation_tolerance);
     v.value("rotation_tolerance", o.rotation_tolerance);
   });
+  v.section("turn_search", [&] {
+    perception::TurnSearchSettings& t = m.turn_search;
+    v.value("enabled", t.enabled);
+    v.value("every_link", t.every_link);
+    v.value("step_deg", t.step_deg);
+    v.value("window", t.window);
+    v.value("max_points", t.max_points);
+    v.value("gate", t.gate);
+    v.value("reach", t.reach);
+    v.value("clash", t.clash);
+    v.value("candidates", t.candidates);
+    v.value("max_ratio", t.max_ratio);
+    v.value("min_drop", t.min_drop);
+    v.value("min_agreement_ratio", t.min_agreement_ratio);
+  });
 }
 
 template <class V>

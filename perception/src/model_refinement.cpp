@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -35,6 +36,7 @@ std::string ModelRefinementSettings::validate() const {
   if (normal_window < 1) return "normal_window must be at least 1";
   if (!(normal_max_distance > 0.0)) return "normal_max_distance must be positive";
   if (!(max_curvature > 0.0 && max_curvature <= 1.0 / 3.0)) return "max_curvature must be in (0, 1/3]";
+  if (const std::string p = turn_search.validate(); !p.empty()) return "turn_search." + p;
   return "";
 }
 
@@ -110,6 +112,18 @@ void appendPlanarPoints(const Observation& view, const std::vector<std::uint32_t
   }
 }
 
+/// The object's points at `pixels` of a view as measured, with the view's own normals (NaN where it
+/// has none): the turn search's, which needs the thin curved parts (a mug's handle) that
+/// appendPlanarPoints leaves out.
+void appendRawPoints(const Observation& view, const std::vector<std::uint32_t>& pixels, solvers::RefinementView& out) {
+  for (const std::uint32_t i : pixels) {
+    const Eigen::Vector3f& p = view.cloud.points[i];
+    if (!p.allFinite()) continue;
+    out.points.push_back(p);
+    out.normals.push_back(i < view.normals.size() ? view.normals[i] : Eigen::Vector3f::Constant(NAN));
+  }
+}
+
 template <typename T>
 std::vector<T> pick(const std::vector<T>& all, const std::vector<std::uint32_t>& pixels) {
   std::vector<T> out;
@@ -132,10 +146,48 @@ void checkObservations(const ObjectModel& model, const std::vector<Observation>&
   }
 }
 
+/// The turn search (turn_search.hpp) at every weak link j (between solver views j - 1 and j), in
+/// chain order: the `window` views on each side, in obj_0 at the current poses. A correction moves
+/// every view from j on (T_world_view, world = obj_0) and the prior across the link with them;
+/// priors among the moved views are unchanged (both ends move alike).
+void searchWeakLinks(const std::vector<solvers::RefinementView>& views, const std::vector<bool>& weak_link,
+                     const std::vector<int>& view_states, const Eigen::Vector3d& up, const TurnSearchSettings& settings,
+                     std::vector<Isometry3>& T_world_view, std::vector<solvers::RelativePosePrior>& priors,
+                     std::vector<LinkTurnSearch>& out) {
+  const int m = static_cast<int>(views.size()), w = settings.window;
+  const auto gather = [&](int first, int last, std::vector<Eigen::Vector3f>& points, std::vector<Eigen::Vector3f>& normals) {
+    for (int v = std::max(first, 0); v <= std::min(last, m - 1); ++v) {
+      const Eigen::Isometry3f T = T_world_view[static_cast<size_t>(v)].cast<float>();
+      const solvers::RefinementView& view = views[static_cast<size_t>(v)];
+      for (size_t i = 0; i < view.points.size(); ++i) {
+        points.push_back(T * view.points[i]);
+        normals.push_back(i < view.normals.size() ? Eigen::Vector3f(T.linear() * view.normals[i]) : Eigen::Vector3f::Constant(NAN));
+      }
+    }
+  };
+  for (int j = 1; j < m; ++j) {
+    if (!weak_link[static_cast<size_t>(j)]) continue;
+    std::vector<Eigen::Vector3f> a, a_normals, b, b_normals;
+    gather(j - w, j - 1, a, a_normals);
+    gather(j, j + w - 1, b, b_normals);
+    LinkTurnSearch link;
+    link.state = view_states[static_cast<size_t>(j)];
+    link.search = searchTurn(a, a_normals, b, b_normals, up, settings);
+    if (link.search.corrected) {
+      for (int v = j; v < m; ++v) T_world_view[static_cast<size_t>(v)] = link.search.T_correction * T_world_view[static_cast<size_t>(v)];
+      for (solvers::RelativePosePrior& p : priors)
+        if ((p.a >= j) != (p.b >= j))
+          p.T_a_b = T_world_view[static_cast<size_t>(p.a)].inverse() * T_world_view[static_cast<size_t>(p.b)];
+    }
+    out.push_back(link);
+  }
+}
+
 }  // namespace
 
 ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vector<Observation>& observations,
-                                       const ModelRefinementSettings& settings, const std::vector<Image<std::uint8_t>>* object_masks) {
+                                       const ModelRefinementSettings& settings, const std::vector<Image<std::uint8_t>>* object_masks,
+                                       const Eigen::Vector3d& support_normal_camera) {
   if (const std::string p = settings.validate(); !p.empty()) throw std::invalid_argument("ModelRefinementSettings: " + p);
   checkObservations(model, observations, "refineModelPoses");
   const auto t0 = std::chrono::steady_clock::now();
@@ -149,7 +201,7 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
   // two transitions see the object still, so both change sets of a view describe one pose.
   const std::vector<ModelTransition>& transitions = model.transitions();
   const size_t n = transitions.size() + 1;
-  std::vector<solvers::RefinementView> all(n);
+  std::vector<solvers::RefinementView> all(n), raw(n);  // raw: as measured, for the turn search
   std::vector<int> state_of(n, model.firstState());
   for (size_t k = 0; k < transitions.size(); ++k) {
     const ModelTransition& t = transitions[k];
@@ -169,6 +221,7 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
       for (size_t i = 0; i < on.size(); ++i)
         if (on[i]) pixels.push_back(static_cast<std::uint32_t>(i));
       appendPlanarPoints(view, pixels, on, settings, all[v]);
+      appendRawPoints(view, pixels, raw[v]);
       continue;
     }
     const ModelTransition* in = v > 0 ? &transitions[v - 1] : nullptr;
@@ -179,6 +232,7 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
       if (out && out->from_state == in->from_state + 1)
         for (const std::uint32_t i : out->minus_pixels) on[i] = 1;
       appendPlanarPoints(view, in->plus_pixels, on, settings, all[v]);
+      appendRawPoints(view, in->plus_pixels, raw[v]);
     }
     if (out) {
       const Observation& view = observations[static_cast<size_t>(out->from_state)];
@@ -186,16 +240,18 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
       if (in && out->from_state == in->from_state + 1)
         for (const std::uint32_t i : in->plus_pixels) on[i] = 1;
       appendPlanarPoints(view, out->minus_pixels, on, settings, all[v]);
+      appendRawPoints(view, out->minus_pixels, raw[v]);
     }
   }
   // Views too small to hold a pose drop out; a prior then spans the gap (the motions compose).
   std::vector<int> index(n, -1);  // view -> solver index
-  std::vector<solvers::RefinementView> views;
+  std::vector<solvers::RefinementView> views, raw_views;
   std::vector<Isometry3> T_world_view;  // world = obj_0: T_obj_camera(s) = T_camera_obj(s)^-1
   for (size_t v = 0; v < n; ++v) {
     if (v > 0 && static_cast<int>(all[v].points.size()) < settings.min_view_points) continue;  // view 0 is the gauge
     index[v] = static_cast<int>(views.size());
     views.push_back(std::move(all[v]));
+    raw_views.push_back(std::move(raw[v]));
     T_world_view.push_back(model.T_camera_obj(state_of[v]).inverse());
     result.view_states.push_back(state_of[v]);
     result.view_points.push_back(views.back().points.size());
@@ -224,6 +280,9 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
   const double r = settings.fallback_rotation_sigma_deg * M_PI / 180.0, tr = settings.fallback_translation_sigma;
   fallback.diagonal() << 1 / (r * r), 1 / (r * r), 1 / (r * r), 1 / (tr * tr), 1 / (tr * tr), 1 / (tr * tr);
   size_t from = 0;  // the last kept view
+  std::vector<bool> weak_link(views.size(), false);  // per solver view: a relocalized or untracked
+                                                     // transition lies between it and the view before
+  bool chain_weak = false;
   bool chain_tracked = true;
   Isometry3 T_chain = Isometry3::Identity();
   Matrix6d chain_information = Matrix6d::Zero();
@@ -232,17 +291,23 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
     const bool known = t.information.allFinite() && t.information.bottomRightCorner<3, 3>().trace() > 0.0;
     const Matrix6d information = known ? normalised(t.information) : fallback;
     chain_tracked = chain_tracked && t.tracked;
+    chain_weak = chain_weak || t.relocalized || !t.tracked;
     T_chain = t.T_motion * T_chain;
     if (k == from || information.trace() < chain_information.trace()) chain_information = information;
     if (index[k + 1] < 0) continue;
+    weak_link[static_cast<size_t>(index[k + 1])] = chain_weak || settings.turn_search.every_link;
     if (chain_tracked) {
       priors.push_back({index[k + 1], index[from], T_chain, chain_information});
       ++result.priors;
     }
     from = k + 1;
     chain_tracked = true;
+    chain_weak = false;
     T_chain = Isometry3::Identity();
   }
+  if (settings.turn_search.enabled && support_normal_camera.norm() > 0.0)
+    searchWeakLinks(raw_views, weak_link, result.view_states, support_normal_camera, settings.turn_search, T_world_view, priors,
+                    result.turn_searches);
 
   result.multiview = solvers::refineMultiView(views, T_world_view, priors, settings.multiview);
   result.view_connected = result.multiview.connected;

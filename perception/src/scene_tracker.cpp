@@ -191,11 +191,12 @@ std::vector<T> pick(const std::vector<T>& values, const std::vector<std::uint32_
 /// Eq. (3.2) for `model`: the transition n -> n + 1 with its change-set pixels, points, normals
 /// and colours taken from the two views.
 void addChangeSets(ObjectModel& model, const Observation& P, const Observation& Q, int n, const TrackingResult& tracking, bool tracked,
-                   std::vector<std::uint32_t> minus, std::vector<std::uint32_t> plus) {
+                   bool relocalized, std::vector<std::uint32_t> minus, std::vector<std::uint32_t> plus) {
   ModelTransition transition;
   transition.from_state = n;
   transition.T_motion = tracking.T_motion;
   transition.tracked = tracked;
+  transition.relocalized = relocalized;
   transition.information = tracking.forward.information;
   transition.minus = pick(P.cloud.points, minus);
   transition.plus = pick(Q.cloud.points, plus);
@@ -777,7 +778,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     for (std::vector<std::uint32_t>& pixels : others_minus) above(pixels, P);
     for (std::vector<std::uint32_t>& pixels : others_plus) above(pixels, Q);
   }
-  addChangeSets(model, P, Q, n, report.tracking, report.tracking.status == TrackingStatus::kOk, std::move(minus),
+  addChangeSets(model, P, Q, n, report.tracking, report.tracking.status == TrackingStatus::kOk, report.relocalized, std::move(minus),
                 std::move(plus));
   model.movable = true;
   for (size_t k = 0; k < others.size(); ++k) {  // 2b-2c: moved too, tracked apart (or restarted)
@@ -798,7 +799,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
     reported.T_motion = tracking.T_motion;
     reported.free_space = found.free_space;
     report.also_moved.push_back(reported);
-    addChangeSets(other, P, Q, n, tracking, found.ok, std::move(others_minus[k]), std::move(others_plus[k]));
+    addChangeSets(other, P, Q, n, tracking, found.ok, found.ok, std::move(others_minus[k]), std::move(others_plus[k]));
   }
   for (size_t m = 0; m < models_.size(); ++m)
     if (static_cast<int>(m) != moved && std::find(others.begin(), others.end(), m) == others.end()) models_[m].addStillState();
@@ -810,7 +811,7 @@ StepReport SceneTracker::step(Observation next, const std::optional<Eigen::Vecto
   if (!other_minus.empty()) {  // the second object of a split (4b), a model of its own
     ObjectModel second("o" + std::to_string(next_id_++), 0, settings_.model);
     for (int st = 0; st < n; ++st) second.addStillState();  // it stood still until now
-    addChangeSets(second, P, Q, n, other_tracking, true, std::move(other_minus), std::move(other_plus));
+    addChangeSets(second, P, Q, n, other_tracking, true, false, std::move(other_minus), std::move(other_plus));
     report.split_model = second.id();
     report.split_tracking = std::move(other_tracking);
     models_.push_back(std::move(second));
@@ -980,7 +981,8 @@ ModelRefinementResult SceneTracker::refineModel(const std::string& id, const Mod
       for (const ModelTransition& t : model.transitions())
         masks[static_cast<size_t>(t.from_state + 1)] = surfaceMask(model, t.from_state + 1, settings.mask_depth_tolerance);
     }
-    ModelRefinementResult result = refineModelPoses(model, observations_, settings, masks.empty() ? nullptr : &masks);
+    const Eigen::Vector3d up = plane_.status == PlaneFitStatus::kOk ? plane_.plane.normal : Eigen::Vector3d::Zero();
+    ModelRefinementResult result = refineModelPoses(model, observations_, settings, masks.empty() ? nullptr : &masks, up);
     if (result.status == ModelRefinementStatus::kOk || result.status == ModelRefinementStatus::kDisconnected)
       model = rebuildModel(model, result.T_camera_obj_refined, observations_);
     return result;

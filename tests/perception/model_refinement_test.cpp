@@ -174,6 +174,78 @@ TEST(ModelRefinement, RebuildingFromTheModelsOwnChainReproducesIt) {
   for (int s = 0; s <= m.lastState(); ++s) EXPECT_TRUE(again.T_camera_obj(s).isApprox(m.T_camera_obj(s), 1e-9));
 }
 
+/// The mug turned 25 deg and moved 1 cm per push, 8 pushes, its handle in view: as on the tabletop,
+/// where a relocalization took the mug 65-70 deg the wrong way round and every later pose carried it.
+struct MugRun {
+  std::unique_ptr<World> world;
+  std::unique_ptr<SceneTracker> tracker;
+};
+
+const MugRun& mugRun() {
+  static const MugRun run = [] {
+    MugRun r;
+    r.world = std::make_unique<World>(test::singleMugScene(0.04, 0.10, 0.0, 0.02, 60.0 * kDeg), 7);
+    r.tracker = std::make_unique<SceneTracker>(r.world->camera());
+    r.tracker->start(r.world->observe());
+    for (int k = 0; k < 8; ++k) {
+      r.world->push(0, k % 2 ? 0.01 : -0.01, 0.0, k < 4 ? 25.0 : -25.0);
+      r.tracker->step(r.world->observe());
+    }
+    return r;
+  }();
+  return run;
+}
+
+TEST(ModelRefinement, AMugTakenTheWrongWayRoundAtOneLinkIsTurnedBack) {
+  const MugRun& run = mugRun();
+  ASSERT_EQ(run.tracker->models().size(), 1u);
+  const ObjectModel& m = run.tracker->models().front();
+  ASSERT_EQ(m.lastState(), 8);
+  const Vec3 up = run.tracker->plane().plane.normal;
+  const auto error = [&](const std::vector<Isometry3>& chain, int s) {
+    return poseError(chain[static_cast<size_t>(s)] * chain[0].inverse(), run.world->cameraMotion(0, s, 0), run.world->centroidCamera(0, 0));
+  };
+  // Transition 3 -> 4 taken 65 deg the wrong way: about the vertical through the mug in state 4.
+  Isometry3 D = Isometry3::Identity();
+  D.linear() = Eigen::AngleAxisd(65.0 * kDeg, up).toRotationMatrix();
+  const Vec3 c = run.world->centroidCamera(4, 0);
+  D.translation() = c - D.linear() * c;
+  std::vector<Isometry3> chain{Isometry3::Identity()};
+  for (int s = 0; s < m.lastState(); ++s)
+    chain.push_back((s == 3 ? D : Isometry3::Identity()) * m.T_camera_obj(s + 1) * m.T_camera_obj(s).inverse() * chain.back());
+  const ObjectModel wrong = rebuildModel(m, chain, run.tracker->observations());
+  std::vector<Image<std::uint8_t>> masks;
+  for (int s = 0; s <= wrong.lastState(); ++s)
+    masks.push_back(run.tracker->surfaceMask(wrong, s, ModelRefinementSettings{}.mask_depth_tolerance));
+
+  ModelRefinementSettings settings;
+  settings.turn_search.every_link = true;  // the tracker did not mark this link: it was made wrong here
+  const ModelRefinementResult r = refineModelPoses(wrong, run.tracker->observations(), settings, &masks, up);
+  ASSERT_EQ(r.status, ModelRefinementStatus::kOk);
+  ASSERT_EQ(r.turn_searches.size(), 8u);
+  for (const LinkTurnSearch& l : r.turn_searches) {
+    std::cout << "[ measured ] link to state " << l.state << ": corrected " << l.search.corrected << " by " << l.search.turn_deg
+              << " deg, clashes " << l.search.clashes_before << " -> " << l.search.clashes_after << ", agreement "
+              << l.search.agreement_before << " -> " << l.search.agreement_after << "\n";
+    EXPECT_EQ(l.search.corrected, l.state == 4) << l.state;
+  }
+  const Error before = error(r.T_camera_obj_sequential, 8), after = error(r.T_camera_obj_refined, 8);
+  std::cout << "[ measured ] mug with a wrong turn of 65 deg at 3 -> 4: last state " << before.deg << " deg sequential, " << after.deg
+            << " deg refined, " << r.seconds << " s\n";
+  EXPECT_GE(before.deg, 50.0);
+  EXPECT_LE(after.deg, 5.0);
+
+  // Without the search the local solve keeps the wrong turn; with it and no support normal, too.
+  settings.turn_search.enabled = false;
+  const ModelRefinementResult off = refineModelPoses(wrong, run.tracker->observations(), settings, &masks, up);
+  EXPECT_TRUE(off.turn_searches.empty());
+  EXPECT_GE(error(off.T_camera_obj_refined, 8).deg, 30.0);
+  settings.turn_search.enabled = true;
+  EXPECT_TRUE(refineModelPoses(wrong, run.tracker->observations(), settings, &masks).turn_searches.empty());
+  // By default only relocalized and untracked links are searched: none here.
+  EXPECT_TRUE(refineModelPoses(wrong, run.tracker->observations(), {}, &masks, up).turn_searches.empty());
+}
+
 TEST(ModelRefinement, AModelThatNeverMovedHasTooFewViews) {
   ObjectModel still("o0", 0);
   still.addStillState();

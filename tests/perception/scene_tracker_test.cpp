@@ -446,6 +446,9 @@ TEST(SceneTracker, ARelocalizedCylinderMovesWithoutTurning) {
     world.push(0, push % 2 ? 0.0 : (push < 3 ? 0.03 : -0.03), push % 2 ? 0.03 : 0.0, 0.0);
     const StepReport r = tracker.step(world.observe());
     ASSERT_EQ(r.outcome, StepOutcome::kMoved) << describe(r);
+    ASSERT_EQ(tracker.models().size(), 1u);
+    // The model's transition says how its motion was found (the refinement's turn search reads it).
+    EXPECT_EQ(tracker.models().front().transitions().back().relocalized, r.relocalized) << "push " << push;
     if (!r.relocalized) continue;
     ++relocalized;
     EXPECT_LT(Eigen::AngleAxisd(r.tracking.T_motion.linear()).angle() / kDeg, 5.0) << "push " << push << ": " << describe(r);

@@ -83,6 +83,7 @@ struct ObjectRefinement {
   std::vector<int> view_states;      // per view: its state
   std::vector<size_t> view_points;   // per view: its points
   double initial_cost = 0.0, final_cost = 0.0, seconds = 0.0;
+  std::vector<perception::LinkTurnSearch> turn_searches;  // at the weak links, in chain order
   /// The pose chain as tracked (before any refinement), per state 0 .. the last refined one; the
   /// model's own chain (the tracker's) is the refined one.
   std::vector<Isometry3> T_camera_obj_sequential;

@@ -13,10 +13,14 @@
 //   priors  each tracked transition's motion, with the tracking ICP's information J^T W J normalised
 //           to one correspondence and scaled by 1 / prior_sigma^2. Untracked transitions give no
 //           prior: only overlap can tie the views on their two sides.
+//   turns   before the solve, at every link between views that a relocalized or untracked transition
+//           spans, a global search over the turn about the support's normal (turn_search.hpp): the
+//           chain after a link taken the wrong way round turns back before the local solve starts.
 
 #include <tactex/models/image.hpp>
 #include <tactex/perception/object_model.hpp>
 #include <tactex/perception/observation.hpp>
+#include <tactex/perception/turn_search.hpp>
 #include <tactex/solvers/multiview_refinement.hpp>
 
 #include <string>
@@ -47,6 +51,7 @@ struct ModelRefinementSettings {
   double normal_max_distance = 0.01; // m ... within this of it;
   double max_curvature = 0.08;       // a point whose window is less planar (smallest eigenvalue over their
                                      // sum; 1/3 is isotropic) is left out: edges, corners, silhouettes
+  TurnSearchSettings turn_search;    // at weak links (relocalized or untracked), when a support normal is given
   std::string validate() const;  // "" when usable
 };
 
@@ -58,6 +63,12 @@ enum class ModelRefinementStatus {
 };
 const char* toString(ModelRefinementStatus status);
 
+/// The turn search at one weak link (see turn_search.hpp).
+struct LinkTurnSearch {
+  int state = 0;  // the first state after the link (the state of the view after it)
+  TurnSearchResult search;
+};
+
 struct ModelRefinementResult {
   ModelRefinementStatus status = ModelRefinementStatus::kTooFewViews;
   std::vector<Isometry3> T_camera_obj_sequential;  // per state 0 .. lastState(), as tracked
@@ -66,6 +77,7 @@ struct ModelRefinementResult {
   std::vector<size_t> view_points;                 // per view: change-set points kept (locally planar)
   std::vector<bool> view_connected;
   int priors = 0;                                  // tracked transitions used as priors
+  std::vector<LinkTurnSearch> turn_searches;       // one per weak link searched, in chain order
   solvers::MultiViewResult multiview;              // pairs, costs, iterations of the solve
   double seconds = 0.0;
 };
@@ -75,10 +87,12 @@ struct ModelRefinementResult {
 /// the views whose state has one: the object's whole visible surface there (e.g. its projected mask
 /// where the view agrees with the model), not only what changed. Throws std::invalid_argument on
 /// misuse (settings that fail validate(), too few observations for the model's states, masks of
-/// another size).
+/// another size). `support_normal_camera` is the support's normal in the camera frame (the object's
+/// vertical in obj_0, the camera frame of its first state); zero: no turn search.
 ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vector<Observation>& observations,
                                        const ModelRefinementSettings& settings = {},
-                                       const std::vector<Image<std::uint8_t>>* object_masks = nullptr);
+                                       const std::vector<Image<std::uint8_t>>* object_masks = nullptr,
+                                       const Eigen::Vector3d& support_normal_camera = Eigen::Vector3d::Zero());
 
 /// The model built again (Eq. 3.2) from its transitions with the pose chain `T_camera_obj` (one per
 /// state 0 .. lastState()): each transition's motion becomes T_camera_obj(s + 1) T_camera_obj(s)^-1,

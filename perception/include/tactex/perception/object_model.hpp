@@ -31,6 +31,8 @@ struct ModelTransition {
   std::vector<Eigen::Vector3f> plus;        // C+ points, camera frame of the new view
   Isometry3 T_motion = Isometry3::Identity();  // camera frame: old object points -> new
   bool tracked = false;                     // T_motion came from a tracking result with status ok
+  bool relocalized = false;                 // ... found by relocalization (the whole model registered to the
+                                            // new view, SceneTracker::relocalize), not by tracking from near
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // of T_motion: the tracking
                                             // ICP's J^T W J (rotation first, left twist in the new view's
                                             // frame, m^2 per m^2 of residual); zero when unknown
