@@ -351,7 +351,8 @@ class Explorer {
   /// centre: what joins is the disc's point nearest the object's centre (the centre would widen
   /// the footprint by up to a radius, and the next turn's finger, placed a radius off that face,
   /// would pass the object by). With one finger on the object (fingers == 1) only that one, the
-  /// finger nearer the centre, joins; the other was held out beside it.
+  /// finger nearer the centre, joins; the other was held out beside it. A finger landing again
+  /// where one landed before adds the disc's centre, then its far edge.
   void feelLanding(const std::string& id, const ExploreStep& step) {
     const perception::ObjectModel* m = model(id);
     if (!m || !m->knowsState(step.from_state)) return;
@@ -368,11 +369,21 @@ class Explorer {
       const Vec2 nearer = (fingers[0] - centre).norm() <= (fingers[1] - centre).norm() ? fingers[0] : fingers[1];
       fingers = {nearer};
     }
+    std::vector<Eigen::Vector3f>& felt = felt_[id];
     for (const Vec2& f : fingers) {
       const Vec2 inward = centre - f;
       const double reach = inward.norm();
-      const Vec2 xy = reach > geometry_.finger_radius ? Vec2(f + geometry_.finger_radius * inward / reach) : centre;
-      felt_[id].push_back((T_obj_camera * Vec3(xy.x(), xy.y(), step.action.height)).cast<float>());
+      const Vec2 in = reach > 0.0 ? Vec2(inward / reach) : Vec2::Zero();
+      // Landed where fingers landed before (within a radius of an earlier felt point): the object
+      // reaches farther under the disc than its nearest point. The second landing there adds the
+      // disc's centre, a third and later its far edge, so a plan is never repeated as it was.
+      const Eigen::Vector3f at_centre = (T_obj_camera * Vec3(f.x(), f.y(), step.action.height)).cast<float>();
+      int before = 0;
+      for (const Eigen::Vector3f& q : felt)
+        if ((q - at_centre).norm() <= 1.5 * geometry_.finger_radius) ++before;
+      const double toward = before == 0 ? 1.0 : (before == 1 ? 0.0 : -1.0);  // radii towards the object's centre
+      const Vec2 xy = reach > geometry_.finger_radius ? Vec2(f + toward * geometry_.finger_radius * in) : centre;
+      felt.push_back((T_obj_camera * Vec3(xy.x(), xy.y(), step.action.height)).cast<float>());
     }
     ++landings_[id];
   }
