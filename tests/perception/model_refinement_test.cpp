@@ -19,16 +19,18 @@ namespace {
 
 constexpr int kPushes = 12;
 
-/// The box pushed round a loop: 30 deg turns and 1 cm steps along a circle, kPushes of them, so that
-/// the last state is the first. Tracked once per test binary (rendering and tracking take seconds).
-struct LoopRun {
+/// A rendered world and the tracker that followed it, tracked once per test binary (rendering and
+/// tracking take seconds).
+struct TrackedRun {
   std::unique_ptr<World> world;
   std::unique_ptr<SceneTracker> tracker;
 };
 
-const LoopRun& loopRun() {
-  static const LoopRun run = [] {
-    LoopRun r;
+/// The box pushed round a loop: 30 deg turns and 1 cm steps along a circle, kPushes of them, so that
+/// the last state is the first.
+const TrackedRun& loopRun() {
+  static const TrackedRun run = [] {
+    TrackedRun r;
     Scene scene = test::singleBoxScene(Eigen::Vector3d(0.10, 0.07, 0.06));
     scene.objects[0].T_world_object = fromPose2({0.0, 0.0, 20.0 * kDeg}, 0.03);
     r.world = std::make_unique<World>(scene, 5);
@@ -176,14 +178,9 @@ TEST(ModelRefinement, RebuildingFromTheModelsOwnChainReproducesIt) {
 
 /// The mug turned 25 deg and moved 1 cm per push, 8 pushes, its handle in view: as on the tabletop,
 /// where a relocalization took the mug 65-70 deg the wrong way round and every later pose carried it.
-struct MugRun {
-  std::unique_ptr<World> world;
-  std::unique_ptr<SceneTracker> tracker;
-};
-
-const MugRun& mugRun() {
-  static const MugRun run = [] {
-    MugRun r;
+const TrackedRun& mugRun() {
+  static const TrackedRun run = [] {
+    TrackedRun r;
     r.world = std::make_unique<World>(test::singleMugScene(0.04, 0.10, 0.0, 0.02, 60.0 * kDeg), 7);
     r.tracker = std::make_unique<SceneTracker>(r.world->camera());
     r.tracker->start(r.world->observe());
@@ -197,7 +194,7 @@ const MugRun& mugRun() {
 }
 
 TEST(ModelRefinement, AMugTakenTheWrongWayRoundAtOneLinkIsTurnedBack) {
-  const MugRun& run = mugRun();
+  const TrackedRun& run = mugRun();
   ASSERT_EQ(run.tracker->models().size(), 1u);
   const ObjectModel& m = run.tracker->models().front();
   ASSERT_EQ(m.lastState(), 8);
