@@ -105,7 +105,7 @@ TEST(TurnSearch, ALinkThatIsRightStays) {
   EXPECT_TRUE(r.T_correction.isApprox(Isometry3::Identity()));
   EXPECT_LT(r.clashes_before, 0.01);
   EXPECT_EQ(r.clashes_after, r.clashes_before);
-  // Also off its axis by a few mm: the registration takes it back, no turn is needed.
+  // Also turned 3 deg about an axis 1 cm off the mug's: within a step, the registration takes it back.
   const View shifted = turned(b, 3.0, 0.01, 0.0);
   const TurnSearchResult s = searchTurn(a.points, a.normals, shifted.points, shifted.normals, Vec3::UnitZ());
   EXPECT_FALSE(s.corrected) << s.turn_deg;
