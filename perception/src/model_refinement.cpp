@@ -201,6 +201,7 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
   // two transitions see the object still, so both change sets of a view describe one pose.
   const std::vector<ModelTransition>& transitions = model.transitions();
   const size_t n = transitions.size() + 1;
+  const bool searching = settings.turn_search.enabled && support_normal_camera.norm() > 0.0;
   std::vector<solvers::RefinementView> all(n), raw(n);  // raw: as measured, for the turn search
   std::vector<int> state_of(n, model.firstState());
   for (size_t k = 0; k < transitions.size(); ++k) {
@@ -221,7 +222,7 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
       for (size_t i = 0; i < on.size(); ++i)
         if (on[i]) pixels.push_back(static_cast<std::uint32_t>(i));
       appendPlanarPoints(view, pixels, on, settings, all[v]);
-      appendRawPoints(view, pixels, raw[v]);
+      if (searching) appendRawPoints(view, pixels, raw[v]);
       continue;
     }
     const ModelTransition* in = v > 0 ? &transitions[v - 1] : nullptr;
@@ -232,7 +233,7 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
       if (out && out->from_state == in->from_state + 1)
         for (const std::uint32_t i : out->minus_pixels) on[i] = 1;
       appendPlanarPoints(view, in->plus_pixels, on, settings, all[v]);
-      appendRawPoints(view, in->plus_pixels, raw[v]);
+      if (searching) appendRawPoints(view, in->plus_pixels, raw[v]);
     }
     if (out) {
       const Observation& view = observations[static_cast<size_t>(out->from_state)];
@@ -240,7 +241,7 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
       if (in && out->from_state == in->from_state + 1)
         for (const std::uint32_t i : in->plus_pixels) on[i] = 1;
       appendPlanarPoints(view, out->minus_pixels, on, settings, all[v]);
-      appendRawPoints(view, out->minus_pixels, raw[v]);
+      if (searching) appendRawPoints(view, out->minus_pixels, raw[v]);
     }
   }
   // Views too small to hold a pose drop out; a prior then spans the gap (the motions compose).
@@ -305,7 +306,7 @@ ModelRefinementResult refineModelPoses(const ObjectModel& model, const std::vect
     chain_weak = false;
     T_chain = Isometry3::Identity();
   }
-  if (settings.turn_search.enabled && support_normal_camera.norm() > 0.0)
+  if (searching)
     searchWeakLinks(raw_views, weak_link, result.view_states, support_normal_camera, settings.turn_search, T_world_view, priors,
                     result.turn_searches);
 
