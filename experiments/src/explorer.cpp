@@ -373,7 +373,6 @@ class Explorer {
     for (const Vec2& f : fingers) {
       const Vec2 inward = centre - f;
       const double reach = inward.norm();
-      const Vec2 in = reach > 0.0 ? Vec2(inward / reach) : Vec2::Zero();
       // Landed where fingers landed before (within a radius of an earlier felt point): the object
       // reaches farther under the disc than its nearest point. The second landing there adds the
       // disc's centre, a third and later its far edge, so a plan is never repeated as it was.
@@ -382,7 +381,7 @@ class Explorer {
       for (const Eigen::Vector3f& q : felt)
         if ((q - at_centre).norm() <= 1.5 * geometry_.finger_radius) ++before;
       const double toward = before == 0 ? 1.0 : (before == 1 ? 0.0 : -1.0);  // radii towards the object's centre
-      const Vec2 xy = reach > geometry_.finger_radius ? Vec2(f + toward * geometry_.finger_radius * in) : centre;
+      const Vec2 xy = reach > geometry_.finger_radius ? Vec2(f + toward * geometry_.finger_radius * inward / reach) : centre;
       felt.push_back((T_obj_camera * Vec3(xy.x(), xy.y(), step.action.height)).cast<float>());
     }
     ++landings_[id];
