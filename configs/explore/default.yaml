@@ -125,7 +125,7 @@ refine:
   fallback_rotation_sigma_deg: 1.0
   fallback_translation_sigma: 0.002
   mask_depth_tolerance: 0.01
-  max_curvature: 0.08
+  max_curvature: 0.2
   min_view_points: 50
   normal_max_distance: 0.01
   normal_window: 2

@@ -49,8 +49,9 @@ struct ModelRefinementSettings {
   int normal_window = 2;             // px: a point's normal is the PCA of the object's points in this
                                      // window (2 r + 1)^2 ...
   double normal_max_distance = 0.01; // m ... within this of it;
-  double max_curvature = 0.08;       // a point whose window is less planar (smallest eigenvalue over their
-                                     // sum; 1/3 is isotropic) is left out: edges, corners, silhouettes
+  double max_curvature = 0.2;        // a point whose window is less planar (smallest eigenvalue over their
+                                     // sum; 1/3 is isotropic) is left out: corners, silhouettes' mixed pixels
+                                     // (0.08 also dropped a box's edges and a mug's handle, which hold its turn)
   TurnSearchSettings turn_search;    // at weak links (relocalized or untracked), when a support normal is given
   std::string validate() const;  // "" when usable
 };
