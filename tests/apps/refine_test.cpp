@@ -51,9 +51,12 @@ TEST(Refine, ACaptureGivesExploresOutputsWithRefinedPoses) {
   ASSERT_TRUE(e["sequential"].is_object() && e["refined"].is_object()) << e.dump();
   EXPECT_EQ(e["measured_at"], "true centroid");
   EXPECT_LT(e["refined"]["rot_deg"].get<double>(), e["sequential"]["rot_deg"].get<double>());
-  // The translation is not always improved: 1.65 mm refined against 1.35 mm tracked on this run
-  // (3.83 -> 0.96 mm before the turn response changed its pushes; notebooks_docs/refinement.md).
-  EXPECT_LT(e["refined"]["trans_m"].get<double>(), 0.0025);
+  // The translation is not always improved: 0.95 mm refined against 0.82 mm tracked on this run.
+  // With the box's edges left out of the views (refine.max_curvature 0.08) it was 1.74 mm, a constant
+  // offset from state 2 on (notebooks_docs/refinement.md, "Edges and handles kept").
+  std::cout << "[ measured ] one box, translation " << e["sequential"]["trans_m"].get<double>() * 1e3 << " mm tracked, "
+            << e["refined"]["trans_m"].get<double>() * 1e3 << " mm refined\n";
+  EXPECT_LT(e["refined"]["trans_m"].get<double>(), 0.0015);
   EXPECT_LT(o["model"]["chamfer_mean_m"].get<double>(), 0.0025);
   EXPECT_EQ(o["poses"].size(), s["states"].get<size_t>());
   // The exploration tracked the same frames: the same sequential chain. Recorded pushes have no
