@@ -63,8 +63,8 @@ std::vector<std::uint8_t> maskOf(const Observation& view, const std::vector<std:
 
 /// The object's points at `pixels` of a view, each with the normal of a plane fitted (PCA) to the
 /// object's points in its pixel window (`on` marks them) within max_distance in 3D. Points whose
-/// neighbourhood is not planar (smallest eigenvalue over the sum above max_curvature: an edge, a
-/// corner, the mixed pixels of a silhouette) or too sparse are left out: there the view's own
+/// neighbourhood is far from planar (smallest eigenvalue over the sum above max_curvature: a corner,
+/// the mixed pixels of a silhouette) or too sparse are left out: there the view's own
 /// normals (organizedNormals, which average across edges and reach into the background) would bias
 /// every point-to-plane residual they enter.
 void appendPlanarPoints(const Observation& view, const std::vector<std::uint32_t>& pixels, const std::vector<std::uint8_t>& on,

@@ -7,8 +7,8 @@
 //   views   one per pose of the object: the states between two of its transitions see it standing
 //           still, so they are one view. Its points are the change sets that show the object there:
 //           C+ of the transition that brought it (camera frame of that state) and C- of the one
-//           that took it away, those where the object's surface is locally planar, with the normal
-//           of that plane;
+//           that took it away, those where the object's surface is near-planar (max_curvature),
+//           with the normal of that plane;
 //   gauge   the first view (the object before it was first moved: the model frame obj_0);
 //   priors  each tracked transition's motion, with the tracking ICP's information J^T W J normalised
 //           to one correspondence and scaled by 1 / prior_sigma^2. Untracked transitions give no
