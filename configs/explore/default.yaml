@@ -81,6 +81,7 @@ tracking:
   relocalize: true
   relocalize_max_free_space: 0.03
   relocalize_min_fitness: 0.0
+  relocalize_placed_max_distance: 0.03
   relocalize_tie: 0.05
   relocalize_turn_cost: 0.1
   split_distance: 0.005

@@ -179,6 +179,7 @@ void visitFields(V& v, perception::SceneTrackerSettings& s) {
   v.value("relocalize_max_free_space", s.relocalize_max_free_space);
   v.value("relocalize_tie", s.relocalize_tie);
   v.value("relocalize_min_fitness", s.relocalize_min_fitness);
+  v.value("relocalize_placed_max_distance", s.relocalize_placed_max_distance);
   v.value("relocalize_turn_cost", s.relocalize_turn_cost);
 }
 

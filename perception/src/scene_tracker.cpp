@@ -35,6 +35,7 @@ std::string SceneTrackerSettings::validate() const {
   if (!(relocalize_max_free_space >= 0.0) || !(relocalize_tie >= 0.0) || !(relocalize_turn_cost >= 0.0))
     return "relocalize_max_free_space, relocalize_tie and relocalize_turn_cost must be >= 0";
   if (!(relocalize_min_fitness >= 0.0 && relocalize_min_fitness <= 1.0)) return "relocalize_min_fitness must be in [0, 1]";
+  if (!(relocalize_placed_max_distance >= 0.0)) return "relocalize_placed_max_distance must be >= 0";
   if (!(model_support_margin >= 0.0)) return "model_support_margin must be >= 0";
   if (!(split_distance > 0.0)) return "split_distance must be positive";
   if (!(split_min_explained >= 0.0 && split_min_explained <= 1.0 && split_min_gain >= 0.0))
@@ -863,6 +864,7 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
   hypotheses.push_back(estimate);
   hypotheses.push_back(Isometry3::Identity());
   for (const double quarter : {0.5, -0.5, 1.0}) hypotheses.push_back(turned(estimate, quarter * M_PI, estimate * centroid));
+  const size_t first_placed = hypotheses.size();
   if (count > 0) {  // every 30 degrees about the support's normal, moved onto C+
     appeared /= static_cast<double>(count);
     for (int k = 0; k < 12; ++k) hypotheses.push_back(turned(Isometry3::Identity(), k * M_PI / 6.0, appeared));
@@ -871,9 +873,16 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
   // tell from that one, the smallest turn (a symmetric body matches at any angle: the motion that explains the view
   // with the least rotation is the likeliest push).
   std::vector<Relocalization> accepted;
-  const auto test = [&](const Isometry3& h) {  // accepted gets the registration when the view accepts it
+  TrackingSettings placed = settings_.tracking;  // for hypotheses that start where the object shows itself
+  if (settings_.relocalize_placed_max_distance > 0.0) {  // the stages from that distance down (at least the last)
+    std::vector<double>& d = placed.coarse_distances;
+    const double last = d.empty() ? 0.0 : d.back();
+    d.erase(std::remove_if(d.begin(), d.end(), [&](double x) { return x > settings_.relocalize_placed_max_distance; }), d.end());
+    if (d.empty() && last > 0.0) d.push_back(last);
+  }
+  const auto test = [&](const Isometry3& h, bool near) {  // accepted gets the registration when the view accepts it
     bool ok = false;
-    const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, settings_.tracking, support_normal, ok);
+    const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, near ? placed : settings_.tracking, support_normal, ok);
     if (!ok || r.fitness < settings_.relocalize_min_fitness) return;
     std::vector<Eigen::Vector3f> candidate_points, candidate_normals;
     const Eigen::Isometry3f T = r.T_target_source.cast<float>();
@@ -884,7 +893,7 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
     const double tilt = std::acos(std::clamp((r.T_target_source.linear() * up).dot(up), -1.0, 1.0)) * 180.0 / M_PI;
     if (fs <= settings_.relocalize_max_free_space && tilt <= settings_.max_tilt_deg) accepted.push_back({true, r, fs, tilt});
   };
-  for (const Isometry3& h : hypotheses) test(h);
+  for (size_t k = 0; k < hypotheses.size(); ++k) test(hypotheses[k], k >= first_placed);
   // Each accepted registration's half turn about the support normal, registered again: a box matches
   // itself turned by half a turn, and when the view shows too little to pin it down (one narrow face
   // at grazing light), the registration from near the true pose may slide off while its twin fits.
@@ -892,7 +901,7 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
   const size_t first_pass = accepted.size();
   for (size_t k = 0; k < first_pass; ++k) {
     const Isometry3 T = accepted[k].registration.T_target_source;
-    test(turned(T, M_PI, T * centroid));
+    test(turned(T, M_PI, T * centroid), true);
   }
   std::vector<RelocalizationHypothesis> alike;
   for (const Relocalization& a : accepted)

@@ -95,6 +95,12 @@ struct SceneTrackerSettings {  // one config fans out to the steps
                                       // (the tabletop's cereal box, one 9 cm push) is not kept
   double relocalize_min_fitness = 0.0;  // a hypothesis registered with a lower fitness is not accepted (on top
                                         // of tracking.min_fitness); 0: that alone
+  double relocalize_placed_max_distance = 0.03;  // m: the hypotheses placed where the object now shows itself
+                                                // (onto C+, and the half turns of accepted ones) are registered
+                                                // from this correspondence distance down (wider coarse stages
+                                                // skipped): they start within a few cm, and a wide gate lets the
+                                                // side the view shows but the model lacks pull them off the true
+                                                // turn (a potted meat can, 34 deg, ended at 15-27); 0: every stage
   std::string validate() const;
 };
 
