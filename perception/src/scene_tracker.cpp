@@ -873,13 +873,9 @@ SceneTracker::Relocalization SceneTracker::relocalize(const ObjectModel& model, 
   // tell from that one, the smallest turn (a symmetric body matches at any angle: the motion that explains the view
   // with the least rotation is the likeliest push).
   std::vector<Relocalization> accepted;
-  TrackingSettings placed = settings_.tracking;  // for hypotheses that start where the object shows itself
-  if (settings_.relocalize_placed_max_distance > 0.0) {  // the stages from that distance down (at least the last)
-    std::vector<double>& d = placed.coarse_distances;
-    const double last = d.empty() ? 0.0 : d.back();
-    d.erase(std::remove_if(d.begin(), d.end(), [&](double x) { return x > settings_.relocalize_placed_max_distance; }), d.end());
-    if (d.empty() && last > 0.0) d.push_back(last);
-  }
+  const TrackingSettings placed = settings_.relocalize_placed_max_distance > 0.0  // for hypotheses placed on C+
+                                      ? withCoarseStagesUpTo(settings_.tracking, settings_.relocalize_placed_max_distance)
+                                      : settings_.tracking;
   const auto test = [&](const Isometry3& h, bool near) {  // accepted gets the registration when the view accepts it
     bool ok = false;
     const solvers::IcpResult r = alignToView(points, normals, Q, use_Q, h, near ? placed : settings_.tracking, support_normal, ok);

@@ -190,6 +190,12 @@ solvers::IcpResult alignToView(const std::vector<Eigen::Vector3f>& points, const
   return r;
 }
 
+TrackingSettings withCoarseStagesUpTo(TrackingSettings settings, double max_distance) {
+  std::vector<double>& d = settings.coarse_distances;
+  d.erase(std::remove_if(d.begin(), d.end(), [&](double x) { return x > max_distance; }), d.end());
+  return settings;
+}
+
 TrackingResult trackMotion(const Observation& P, const Observation& Q, const std::vector<std::uint32_t>& minus,
                            const std::vector<std::uint32_t>& plus, const Isometry3& T_initial,
                            const std::vector<std::uint8_t>& use_P, const std::vector<std::uint8_t>& use_Q,
@@ -228,10 +234,7 @@ TrackingResult trackMotion(const Observation& P, const Observation& Q, const std
     return finish(TrackingStatus::kOk);
   int backward_iterations = 0;
   // It starts from T_forward^-1, already close: the wide coarse stages would only let it wander.
-  TrackingSettings check = settings;
-  check.coarse_distances.erase(std::remove_if(check.coarse_distances.begin(), check.coarse_distances.end(),
-                                              [&](double d) { return d > settings.check_max_distance; }),
-                               check.coarse_distances.end());
+  const TrackingSettings check = withCoarseStagesUpTo(settings, settings.check_max_distance);
   r.backward = match(plus_source, P, use_P, r.T_motion.inverse(), check, support_normal, backward_iterations);
   if (!converged(r.backward, settings)) {
     r.check = InverseCheck::kFailed;

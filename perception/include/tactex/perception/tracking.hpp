@@ -104,6 +104,11 @@ struct TrackingResult {
   double seconds = 0.0;
 };
 
+/// `settings` with the coarse stages wider than `max_distance` (m) left out: for a registration that
+/// starts near its answer, where wide gates would only let it wander (the inverse check, placed
+/// relocalization hypotheses).
+TrackingSettings withCoarseStagesUpTo(TrackingSettings settings, double max_distance);
+
 /// `minus` (C-, pixels of P) is matched against Q and `plus` (C+, pixels of Q) against P, from
 /// `T_initial` (identity, or the object's previous motion; never the commanded push). `use_P` /
 /// `use_Q` (per pixel, or empty) say which view pixels may be matched: e.g. not the support plane.
