@@ -15,7 +15,7 @@ tactex_embed(${PROJECT_SOURCE_DIR}/configs/scenes/tabletop.yaml embeddedDefaultS
 tactex_embed(${PROJECT_SOURCE_DIR}/configs/actions/tabletop_demo.yaml embeddedDemoActions EMBEDDED_ACTIONS)
 tactex_embed(${PROJECT_SOURCE_DIR}/experiments/slurm/sweep.sbatch embeddedSweepSbatch EMBEDDED_SBATCH)
 
-add_executable(tactex main.cpp explore_job.cpp capture_job.cpp import_job.cpp inspect_job.cpp perception_eval.cpp track_job.cpp scripted_pushes.cpp tracking_eval.cpp push_test_job.cpp noise_test_job.cpp plan_job.cpp refine_scans_job.cpp refine_job.cpp rocks_job.cpp rocks_pictures.cpp sweep_job.cpp experiment_job.cpp ${EMBEDDED_SCENE} ${EMBEDDED_ACTIONS} ${EMBEDDED_SBATCH})
+add_executable(tactex main.cpp explore_job.cpp capture_job.cpp import_job.cpp inspect_job.cpp perception_eval.cpp track_job.cpp scripted_pushes.cpp tracking_eval.cpp push_test_job.cpp noise_test_job.cpp view_bound_job.cpp plan_job.cpp refine_scans_job.cpp refine_job.cpp rocks_job.cpp rocks_pictures.cpp sweep_job.cpp experiment_job.cpp ${EMBEDDED_SCENE} ${EMBEDDED_ACTIONS} ${EMBEDDED_SBATCH})
 target_include_directories(tactex PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # `tactex experiment NAME` finds its presets in the source tree unless --presets says otherwise.
 target_compile_definitions(tactex PRIVATE TACTEX_PRESETS_DIR="${PROJECT_SOURCE_DIR}/configs/experiments")

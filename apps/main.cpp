@@ -15,6 +15,7 @@
 #include "perception_eval.hpp"
 #include "track_job.hpp"
 #include "tracking_eval.hpp"
+#include "view_bound_job.hpp"
 
 #include <tactex/models/action_io.hpp>
 #include <tactex/models/error.hpp>
@@ -26,8 +27,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 namespace {
 
@@ -244,6 +247,21 @@ int main(int argc, char** argv) {
   noise_test_cmd->add_option("--config", noise_test_config, "Configuration (its filter and tracking.change_sets sections)");
   noise_test_cmd->add_option("--frames", noise_test.frames, "Frames per state")->capture_default_str();
   noise_test_cmd->add_option("--seed", noise_test.seed, "Seed of the sensor noise")->capture_default_str();
+
+  tactex::ViewBoundOptions view_bound;
+  std::string view_bound_scene, view_bound_config, view_bound_ycb;
+  std::string view_bound_data = std::getenv("TACTEX_DATA_DIR") ? std::getenv("TACTEX_DATA_DIR") : "";
+  auto* view_bound_cmd = app.add_subcommand(
+      "view-bound", "The completeness the static camera allows each movable object, whatever the pushes: one view, a full turn, moved across the view (view_bound.json)");
+  view_bound_cmd->add_option("--scene", view_bound_scene, "Scene file (YAML; default: the embedded tabletop scene)");
+  view_bound_cmd->add_option("--ycb", view_bound_ycb, "One YCB object alone on the scene's table instead (TACTEX_DATA_DIR or --data-dir)");
+  view_bound_cmd->add_option("--data-dir", view_bound_data, "Data folder with objects/ycb (default: $TACTEX_DATA_DIR)");
+  view_bound_cmd->add_option("--out", view_bound.out, "Output folder (view_bound.json; replaced when complete)")->required();
+  view_bound_cmd->add_option("--config", view_bound_config, "Configuration (its filter section)");
+  view_bound_cmd->add_option("--step-deg", view_bound.step_deg, "Degrees between the views of the full turn")->capture_default_str();
+  view_bound_cmd->add_option("--shift", view_bound.shift, "m either side across the view for the moved views (0: none)")->capture_default_str();
+  view_bound_cmd->add_option("--frames", view_bound.frames, "Frames per view")->capture_default_str();
+  view_bound_cmd->add_option("--seed", view_bound.seed, "Seed of the sensor noise")->capture_default_str();
 
   tactex::ExploreOptions explore;
   std::uint64_t explore_seed = 0;
@@ -506,6 +524,32 @@ int main(int argc, char** argv) {
                 << s.filtered.minus + s.filtered.plus << " with the filter (" << s.filtered.rate() * 100.0 << " % of compared), "
                 << s.unfiltered.minus + s.unfiltered.plus << " without (" << s.unfiltered.rate() * 100.0 << " %); " << s.seconds
                 << " s\n  wrote " << noise_test.out << "/noise_test.json\n";
+    } else if (*view_bound_cmd) {
+      tactex::Scene scene = view_bound_scene.empty()
+                                ? tactex::parseScene(tactex::embeddedDefaultScene(), "tabletop.yaml (embedded)", ".")
+                                : tactex::loadScene(view_bound_scene);
+      if (!view_bound_ycb.empty()) {
+        if (view_bound_data.empty()) throw tactex::InputError("view-bound --ycb: no data folder (set TACTEX_DATA_DIR or --data-dir)");
+        scene = tactex::loneYcbScene(scene, view_bound_data, view_bound_ycb);
+      }
+      if (!view_bound_config.empty()) view_bound.filter = tactex::experiments::loadExploreSettings(view_bound_config).filter;
+      const tactex::ViewBoundSummary s = tactex::runViewBound(scene, view_bound);
+      std::cout << "view-bound: completeness the camera allows (one view / full turn in " << view_bound.step_deg << " deg steps";
+      if (view_bound.shift > 0.0) std::cout << " / moved +-" << view_bound.shift << " m / turned and moved";
+      std::cout << ")\n";
+      const auto fixed3 = [](double x) {
+        std::ostringstream o;
+        o << std::fixed << std::setprecision(3) << x;
+        return o.str();
+      };
+      for (const tactex::ViewBoundObject& o : s.objects) {
+        std::cout << "  " << o.id << ": " << fixed3(o.one_view) << " / " << fixed3(o.turned);
+        if (view_bound.shift > 0.0) std::cout << " / " << fixed3(o.moved) << " / " << fixed3(o.turned_and_moved);
+        if (o.symmetric) std::cout << "  (symmetric: its turns cannot be tracked, nor are they made)";
+        if (o.views_without_points > 0) std::cout << "  (" << o.views_without_points << " views saw none of it)";
+        std::cout << "\n";
+      }
+      std::cout << "  " << s.seconds << " s; wrote " << view_bound.out << "/view_bound.json\n";
     } else if (*push_test_cmd) {
       const tactex::Scene scene = push_test_scene.empty()
                                       ? tactex::parseScene(tactex::embeddedDefaultScene(), "tabletop.yaml (embedded)", ".")

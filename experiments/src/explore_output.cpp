@@ -2,6 +2,7 @@
 
 #include <tactex/models/statistics.hpp>
 #include <tactex/experiments/explore_output.hpp>
+#include <tactex/experiments/surface_coverage.hpp>
 #include <tactex/models/capture.hpp>
 #include <tactex/models/error.hpp>
 #include <tactex/models/image_io.hpp>
@@ -19,7 +20,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
 
 namespace tactex::experiments {
 
@@ -29,7 +29,6 @@ using nlohmann::json;
 namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
-constexpr double kCompletenessDistance = 0.005;  // m: a true surface sample this close to the model is covered
 constexpr double kChamferCap = 0.05;             // m: model points farther from the true surface count as this
 
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
@@ -38,21 +37,6 @@ json motionJson(const PlanarMotion& m) { return {{"dx_m", m.dx}, {"dy_m", m.dy},
 
 json scoresJson(const perception::MaskScores& s) {
   return {{"recall", s.recall}, {"false_positive_rate", s.false_positive_rate}, {"iou", s.iou}};
-}
-
-/// Samples of a posed mesh's surface about `spacing` apart (seeded: deterministic); faces resting on
-/// the table (facing down, within 5 mm of z = 0) are left out with `skip_resting`.
-std::vector<Eigen::Vector3f> surfaceSamples(const TriangleMesh& mesh, const Isometry3& T_world_object, double spacing,
-                                            bool skip_resting) {
-  std::mt19937_64 rng(0);
-  const auto exposed = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n) {
-    return !(n.z() < -0.9 * n.norm() && std::max({a.z(), b.z(), c.z()}) < 0.005);
-  };
-  std::vector<Eigen::Vector3f> out;
-  for (const Vec3& p : sampleSurface(mesh, T_world_object, spacing, rng,
-                                     skip_resting ? std::function<bool(const Vec3&, const Vec3&, const Vec3&, const Vec3&)>(exposed) : nullptr))
-    out.push_back(p.cast<float>());
-  return out;
 }
 
 struct Truth {
@@ -220,15 +204,8 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
         for (const double x : d) mean += x;
         score.chamfer_mean_m = mean / static_cast<double>(d.size());
         score.chamfer_p95_m = percentile(d, 0.95);
-        const std::vector<Eigen::Vector3f> exposed = surfaceSamples(object->mesh, *T_true, 0.002, true);
-        // Share of the exposed samples within kCompletenessDistance of a point set.
-        const auto coveredShare = [&](std::vector<Eigen::Vector3f> points) {
-          const solvers::NearestNeighborTarget near(std::move(points), {}, static_cast<float>(kCompletenessDistance));
-          size_t covered = 0;
-          for (const Eigen::Vector3f& p : exposed) covered += near.find(p, static_cast<float>(kCompletenessDistance), hit);
-          return static_cast<double>(covered) / static_cast<double>(exposed.size());
-        };
-        score.completeness = exposed.empty() ? NAN : coveredShare(model_world);
+        const SurfaceCoverage coverage(object->mesh, *T_true);
+        score.completeness = coverage.share(model_world);
         // What perfect segmentation and tracking would reach from the run's views (not a bound: a
         // model's points beside the mask can cover more): the completeness, by the same rule, of an
         // oracle model holding every reliable depth point on the object's true mask in every state,
@@ -248,7 +225,7 @@ ExploreScores writeExploreOutputs(const std::string& folder, const ExploreResult
                 if (ids(u, v) == matched->mask_value && q.allFinite()) oracle.push_back(T_last_camera * q);
               }
           }
-          if (!oracle.empty() && !exposed.empty()) mj["completeness_oracle"] = coveredShare(std::move(oracle));
+          if (!oracle.empty() && coverage.samples() > 0) mj["completeness_oracle"] = coverage.share(std::move(oracle));
         }
         mj["chamfer_mean_m"] = score.chamfer_mean_m;
         mj["chamfer_p95_m"] = score.chamfer_p95_m;
