@@ -40,6 +40,8 @@ ViewBoundSummary runViewBound(const Scene& scene, const ViewBoundOptions& option
     const PinholeCamera& camera = sensor.camera();
     const std::uint16_t mask = sensor.maskValues().front();
     const Isometry3& T_world_start = object.T_world_object;
+    const experiments::SurfaceCoverage coverage(object.mesh, T_world_start);
+    if (coverage.samples() == 0) throw InputError(scene.source, "object '" + object.id + "' has no surface off the table to score");
     const Vec3 centroid = T_world_start * objectCentroid(object);
     // Moved along the image's horizontal axis, flattened onto the table.
     Vec3 across = camera.T_world_camera.linear().col(0);
@@ -87,8 +89,6 @@ ViewBoundSummary runViewBound(const Scene& scene, const ViewBoundOptions& option
         result.views_without_points += seen == 0;
       }
     }
-    const experiments::SurfaceCoverage coverage(object.mesh, T_world_start);
-    if (coverage.samples() == 0) throw InputError(scene.source, "object '" + object.id + "' has no surface off the table to score");
     result.one_view = coverage.share(still);
     result.turned = coverage.share(turned);
     if (options.shift > 0.0) {
